@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(kazeslam VERSION 0.1.0 DESCRIPTION "Fast visual localisation: AKAZE scale space and EKF MonoSLAM" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(KAZESLAM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(KAZESLAM_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(KAZESLAM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(KAZESLAM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Read-only shared data (paper, Oxford and TUM data); tests that need it skip when it is absent")
+set(KAZESLAM_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
+    "Sample images installed by Debian's opencv-doc package (graf1.png, graf3.png, ...)")
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)
+
+include(cmake/Warnings.cmake)
+include(GNUInstallDirs)
+
+add_subdirectory(src)
+add_subdirectory(tools)
+
+if(KAZESLAM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(KAZESLAM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/Install.cmake)

@@ -1,0 +1,6 @@
+# One place for the warning flags every kazeslam target uses.
+add_library(kazeslam_warnings INTERFACE)
+target_compile_options(kazeslam_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  $<$<AND:$<CXX_COMPILER_ID:GNU,Clang>,$<BOOL:${KAZESLAM_WARNINGS_AS_ERRORS}>>:-Werror>)
+install(TARGETS kazeslam_warnings EXPORT kazeslamTargets)

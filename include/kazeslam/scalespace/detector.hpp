@@ -1,0 +1,54 @@
+// The AKAZE keypoint detector: plan + backend + shared keypoint selection, with a thread limit.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include <opencv2/core.hpp>
+#include <tbb/task_arena.h>
+
+#include "kazeslam/scalespace/backend.hpp"
+#include "kazeslam/scalespace/extrema.hpp"
+#include "kazeslam/scalespace/keypoint.hpp"
+#include "kazeslam/scalespace/options.hpp"
+#include "kazeslam/scalespace/plan.hpp"
+
+namespace kazeslam::scalespace {
+
+class Detector {
+ public:
+  // threads: 0 uses every core; the results do not depend on it.
+  explicit Detector(DetectorOptions options = {}, BackendKind backend = BackendKind::Cpu, int threads = 0);
+  ~Detector();
+  Detector(Detector&&) noexcept;
+  Detector& operator=(Detector&&) noexcept;
+
+  // Detects keypoints in a grey (CV_8U, CV_16U or CV_32F in [0,1]) or BGR image. Keypoints where a
+  // non-empty CV_8U `mask` of the image's size is zero are dropped. Throws std::invalid_argument for an
+  // empty image, an unsupported type or a mask of the wrong size or type.
+  Keypoints detect(const cv::Mat& image, const cv::Mat& mask = cv::Mat());
+
+  const DetectorOptions& options() const { return options_; }
+  int threads() const { return threads_; }
+  // The plan and backend state of the last detect() call (no plan before the first).
+  const ScaleSpacePlan* plan() const { return plan_ ? &*plan_ : nullptr; }
+  const ScaleSpaceBackend& backend() const { return *backend_; }
+  const StageTimes& last_times() const { return times_; }
+
+ private:
+  DetectorOptions options_;
+  int threads_;
+  std::unique_ptr<ScaleSpaceBackend> backend_;
+  std::unique_ptr<tbb::task_arena> arena_;
+  std::optional<ScaleSpacePlan> plan_;
+  cv::Mat1f input_;
+  std::vector<std::vector<Candidate>> candidates_;
+  KeypointSelector selector_;
+  StageTimes times_;
+};
+
+// Converts a grey or BGR image of depth 8U, 16U or 32F to single-channel float in [0, 1].
+// Throws std::invalid_argument naming the type otherwise.
+void to_unit_float(const cv::Mat& image, cv::Mat1f& out);
+
+}  // namespace kazeslam::scalespace

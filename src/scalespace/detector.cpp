@@ -1,0 +1,103 @@
+#include "kazeslam/scalespace/detector.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/info.h>
+
+#include "kazeslam/scalespace/extrema.hpp"
+#include "scalespace/backends.hpp"
+#include "scalespace/stopwatch.hpp"
+
+namespace kazeslam::scalespace {
+
+std::string_view to_string(BackendKind kind) {
+  switch (kind) {
+    case BackendKind::Reference: return "reference";
+    case BackendKind::Cpu: return "cpu";
+  }
+  return "unknown";
+}
+
+BackendKind parse_backend(std::string_view name) {
+  if (name == "reference") return BackendKind::Reference;
+  if (name == "cpu") return BackendKind::Cpu;
+  throw std::invalid_argument("unknown backend '" + std::string(name) + "' (expected reference or cpu)");
+}
+
+std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind) {
+  switch (kind) {
+    case BackendKind::Reference: return make_reference_backend();
+    case BackendKind::Cpu: return make_cpu_backend();
+  }
+  throw std::invalid_argument("unknown backend kind");
+}
+
+void to_unit_float(const cv::Mat& image, cv::Mat1f& out) {
+  if (image.empty()) throw std::invalid_argument("the image is empty");
+  const int channels = image.channels();
+  if (channels != 1 && channels != 3 && channels != 4) {
+    throw std::invalid_argument("unsupported image with " + std::to_string(channels) +
+                                " channels (expected grey, BGR or BGRA)");
+  }
+  double scale = 1.0;
+  switch (image.depth()) {
+    case CV_8U: scale = 1.0 / 255.0; break;
+    case CV_16U: scale = 1.0 / 65535.0; break;
+    case CV_32F: break;
+    default:
+      throw std::invalid_argument("unsupported image depth " + std::to_string(image.depth()) +
+                                  " (expected CV_8U, CV_16U or CV_32F)");
+  }
+  cv::Mat grey = image;
+  if (channels == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  if (channels == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+  grey.convertTo(out, CV_32F, scale);
+  if (image.depth() == CV_32F && !cv::checkRange(out)) {
+    throw std::invalid_argument("the float image contains NaN or infinite values");
+  }
+}
+
+Detector::Detector(DetectorOptions options, BackendKind backend, int threads)
+    : options_(options), threads_(threads), backend_(make_backend(backend)) {
+  options_.validate();
+  if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " (expected >= 0)");
+  arena_ = std::make_unique<tbb::task_arena>(threads == 0 ? tbb::info::default_concurrency() : threads);
+}
+
+Detector::~Detector() = default;
+Detector::Detector(Detector&&) noexcept = default;
+Detector& Detector::operator=(Detector&&) noexcept = default;
+
+Keypoints Detector::detect(const cv::Mat& image, const cv::Mat& mask) {
+  to_unit_float(image, input_);
+  if (!mask.empty() && (mask.type() != CV_8UC1 || mask.size() != image.size())) {
+    throw std::invalid_argument("the mask must be CV_8UC1 of the image's size " + std::to_string(image.cols) +
+                                "x" + std::to_string(image.rows));
+  }
+  if (!plan_ || plan_->width != input_.cols || plan_->height != input_.rows) {
+    plan_ = make_plan(options_, input_.cols, input_.rows);
+  }
+  times_ = {};
+  Keypoints keypoints;
+  arena_->execute([&] {
+    backend_->compute(*plan_, input_, times_);
+    backend_->find_candidates(*plan_, candidates_, times_);
+    Stopwatch clock;
+    keypoints = selector_.select(*plan_, *backend_, candidates_);
+    if (!mask.empty()) {
+      std::erase_if(keypoints, [&](const Keypoint& kp) {
+        const int x = std::clamp(static_cast<int>(std::lround(kp.x)), 0, mask.cols - 1);
+        const int y = std::clamp(static_cast<int>(std::lround(kp.y)), 0, mask.rows - 1);
+        return mask.at<uchar>(y, x) == 0;
+      });
+    }
+    keep_strongest(keypoints, static_cast<std::size_t>(options_.max_keypoints));
+    times_.selection += clock.lap_ms();
+  });
+  return keypoints;
+}
+
+}  // namespace kazeslam::scalespace

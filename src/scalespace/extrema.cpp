@@ -1,0 +1,133 @@
+#include "kazeslam/scalespace/extrema.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <optional>
+
+namespace kazeslam::scalespace {
+
+namespace {
+
+struct Pixel {
+  int x;
+  int y;
+};
+
+// The first kept pixel in raster order inside the window [x-r, x+r) x [y-r, y+r) that lies within
+// distance r of (x, y): AKAZE's neighbour search, whose half-open window the reference behaviour keeps.
+std::optional<Pixel> first_kept_neighbour(const cv::Mat1b& kept, int x, int y, int r) {
+  const int y_end = std::min(y + r, kept.rows);
+  const int x_begin = std::max(x - r, 0);
+  const int x_end = std::min(x + r, kept.cols);
+  for (int j = std::max(y - r, 0); j < y_end; ++j) {
+    const uchar* row = kept.ptr<uchar>(j);
+    for (int i = x_begin; i < x_end; ++i) {
+      if (row[i] && (i - x) * (i - x) + (j - y) * (j - y) <= r * r) return Pixel{i, j};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceBackend& backend,
+                                   const std::vector<std::vector<Candidate>>& candidates) {
+  const std::size_t n = plan.level_count();
+  kept_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const LevelGeometry& g = plan.levels[i];
+    if (kept_[i].rows != g.height || kept_[i].cols != g.width) kept_[i] = cv::Mat1b::zeros(g.height, g.width);
+  }
+  const auto response = [&](std::size_t level, Pixel p) { return backend.level(level).response(p.y, p.x); };
+
+  // Same level: a candidate replaces the first kept neighbour it beats, and is dropped otherwise.
+  for (std::size_t i = 0; i < n; ++i) {
+    const int r = plan.levels[i].derivative_radius;
+    for (const Candidate& c : candidates[i]) {
+      if (const auto rival = first_kept_neighbour(kept_[i], c.x, c.y, r)) {
+        if (!(c.response > response(i, *rival))) continue;
+        kept_[i](rival->y, rival->x) = 0;
+      }
+      kept_[i](c.y, c.x) = 1;
+    }
+  }
+  const auto is_kept = [&](std::size_t level, const Candidate& c) { return kept_[level](c.y, c.x) != 0; };
+
+  // Each level removes the weaker neighbours it has on the level below ...
+  for (std::size_t i = 1; i < n; ++i) {
+    const int ratio = static_cast<int>(plan.levels[i].octave_scale / plan.levels[i - 1].octave_scale);
+    const int r = plan.levels[i].derivative_radius * ratio;
+    for (const Candidate& c : candidates[i]) {
+      if (!is_kept(i, c)) continue;
+      if (const auto below = first_kept_neighbour(kept_[i - 1], c.x * ratio, c.y * ratio, r)) {
+        if (c.response > response(i - 1, *below)) kept_[i - 1](below->y, below->x) = 0;
+      }
+    }
+  }
+  // ... then, from the top down, on the level above.
+  for (std::size_t i = n - 1; i-- > 0;) {
+    const int ratio = static_cast<int>(plan.levels[i + 1].octave_scale / plan.levels[i].octave_scale);
+    const int r = plan.levels[i + 1].derivative_radius;
+    for (const Candidate& c : candidates[i]) {
+      if (!is_kept(i, c)) continue;
+      if (const auto above = first_kept_neighbour(kept_[i + 1], c.x / ratio, c.y / ratio, r)) {
+        if (c.response > response(i + 1, *above)) kept_[i + 1](above->y, above->x) = 0;
+      }
+    }
+  }
+
+  Keypoints keypoints;
+  for (std::size_t i = 0; i < n; ++i) {
+    const LevelGeometry& g = plan.levels[i];
+    const cv::Mat1f& det = backend.level(i).response;
+    for (const Candidate& c : candidates[i]) {
+      if (!is_kept(i, c)) continue;
+      float dx = 0.0f;
+      float dy = 0.0f;
+      if (plan.options.subpixel) {
+        // Newton step on the quadratic fitted to the response by central differences.
+        const int x = c.x;
+        const int y = c.y;
+        const float gx = 0.5f * (det(y, x + 1) - det(y, x - 1));
+        const float gy = 0.5f * (det(y + 1, x) - det(y - 1, x));
+        const float hxx = det(y, x + 1) + det(y, x - 1) - 2.0f * det(y, x);
+        const float hyy = det(y + 1, x) + det(y - 1, x) - 2.0f * det(y, x);
+        const float hxy = 0.25f * (det(y + 1, x + 1) + det(y - 1, x - 1) - det(y - 1, x + 1) - det(y + 1, x - 1));
+        const float determinant = hxx * hyy - hxy * hxy;
+        if (determinant != 0.0f) {
+          dx = (-gx * hyy + gy * hxy) / determinant;
+          dy = (-gy * hxx + gx * hxy) / determinant;
+        }
+        if (std::fabs(dx) > 1.0f || std::fabs(dy) > 1.0f) continue;  // not a stable extremum
+      }
+      const float s = g.octave_scale;
+      Keypoint kp;
+      kp.x = (static_cast<float>(c.x) + dx) * s + 0.5f * (s - 1.0f);
+      kp.y = (static_cast<float>(c.y) + dy) * s + 0.5f * (s - 1.0f);
+      kp.size = 2.0f * g.sigma * plan.options.derivative_factor;
+      kp.response = c.response;
+      kp.octave = g.octave;
+      kp.level = static_cast<int>(i);
+      keypoints.push_back(kp);
+    }
+    for (const Candidate& c : candidates[i]) kept_[i](c.y, c.x) = 0;
+  }
+  return keypoints;
+}
+
+void keep_strongest(Keypoints& keypoints, std::size_t count) {
+  if (count == 0 || keypoints.size() <= count) return;
+  std::vector<std::size_t> order(keypoints.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return keypoints[a].response > keypoints[b].response; });
+  order.resize(count);
+  std::sort(order.begin(), order.end());
+  Keypoints strongest;
+  strongest.reserve(count);
+  for (std::size_t i : order) strongest.push_back(keypoints[i]);
+  keypoints = std::move(strongest);
+}
+
+}  // namespace kazeslam::scalespace

@@ -1,0 +1,27 @@
+// Where the tests find their data, and the skip message when it is absent.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+namespace kazeslam::test {
+
+inline std::filesystem::path shared_dir() { return KAZESLAM_SHARED_DIR; }
+inline std::filesystem::path opencv_samples_dir() { return KAZESLAM_OPENCV_SAMPLES_DIR; }
+
+// Loads a grey image, or returns an empty Mat when the file does not exist (the caller skips).
+inline cv::Mat load_grey(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) return {};
+  return cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+}
+
+}  // namespace kazeslam::test
+
+// Skips the current test with a message naming the missing file.
+#define KAZESLAM_SKIP_IF_MISSING(mat, path)                                                        \
+  if ((mat).empty()) GTEST_SKIP() << "skipped: test data not found at " << (path).string()         \
+                                  << " (set -DKAZESLAM_SHARED_DIR or install opencv-doc)"
