@@ -8,7 +8,7 @@ function(kazeslam_add_test_binary name)
   target_compile_definitions(${name} PRIVATE
     KAZESLAM_SHARED_DIR="${KAZESLAM_SHARED_DIR}"
     KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
-  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main kazeslam_warnings)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main kazeslam_test_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

@@ -9,6 +9,7 @@
 
 #include "kazeslam/scalespace/extrema.hpp"
 #include "scalespace/backends.hpp"
+#include "scalespace/cpu_kernels.hpp"
 #include "scalespace/stopwatch.hpp"
 
 namespace kazeslam::scalespace {
@@ -34,6 +35,8 @@ std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind) {
   }
   throw std::invalid_argument("unknown backend kind");
 }
+
+const char* cpu_simd_target() { return cpu::simd_target(); }
 
 void to_unit_float(const cv::Mat& image, cv::Mat1f& out) {
   if (image.empty()) throw std::invalid_argument("the image is empty");

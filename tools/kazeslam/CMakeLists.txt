@@ -1,1 +1,10 @@
-
+find_package(CLI11 REQUIRED)
+add_executable(kazeslam
+  main.cpp
+  detect_command.cpp
+  options_cli.cpp
+  timing.cpp)
+target_link_libraries(kazeslam PRIVATE kazeslam::scalespace CLI11::CLI11 opencv_imgcodecs opencv_imgproc
+                      kazeslam_warnings)
+install(TARGETS kazeslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_compile_definitions(kazeslam PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")

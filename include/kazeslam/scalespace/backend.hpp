@@ -66,4 +66,7 @@ class ScaleSpaceBackend {
 // A new backend of that kind. Parallel backends use the TBB arena they are called from.
 std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind);
 
+// The SIMD instruction set the cpu backend dispatches to on this CPU ("AVX3", "AVX2", "NEON", ...).
+const char* cpu_simd_target();
+
 }  // namespace kazeslam::scalespace

@@ -1,0 +1,123 @@
+// Bad input gets a clear exception or a defined result, never a crash.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "kazeslam/scalespace/detector.hpp"
+#include "kazeslam/scalespace/feature2d.hpp"
+#include "support/test_images.hpp"
+
+namespace kazeslam::scalespace {
+namespace {
+
+template <class F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class BadInput : public ::testing::TestWithParam<BackendKind> {};
+
+TEST_P(BadInput, EmptyAndWrongTypesThrow) {
+  Detector detector({}, GetParam(), 1);
+  EXPECT_NE(message_of([&] { detector.detect(cv::Mat()); }).find("empty"), std::string::npos);
+  EXPECT_NE(message_of([&] { detector.detect(cv::Mat(10, 10, CV_64F, 0.5)); }).find("depth"), std::string::npos);
+  EXPECT_NE(message_of([&] { detector.detect(cv::Mat(10, 10, CV_8UC2)); }).find("channels"), std::string::npos);
+  cv::Mat1f nan_image(20, 20, 0.5f);
+  nan_image(3, 4) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NE(message_of([&] { detector.detect(nan_image); }).find("NaN"), std::string::npos);
+  EXPECT_NE(message_of([&] { detector.detect(cv::Mat1b(20, 20), cv::Mat1b(10, 10)); }).find("mask"), std::string::npos);
+}
+
+TEST_P(BadInput, TinyImagesGiveNoKeypoints) {
+  Detector detector({}, GetParam(), 1);
+  for (int size : {1, 2, 3, 7}) {
+    cv::Mat1b image(size, size);
+    cv::randu(image, 0, 255);
+    EXPECT_TRUE(detector.detect(image).empty()) << size << "x" << size;
+  }
+  DetectorOptions no_border;
+  no_border.border_margin = 0.0f;
+  Detector small(no_border, GetParam(), 1);
+  cv::Mat1b image(7, 7, uchar{0});
+  image(3, 3) = 255;
+  EXPECT_NO_THROW(small.detect(image));
+}
+
+TEST_P(BadInput, FlatImageGivesNoKeypoints) {
+  Detector detector({}, GetParam(), 1);
+  EXPECT_TRUE(detector.detect(cv::Mat1b(64, 96, uchar{128})).empty());
+  EXPECT_FLOAT_EQ(detector.backend().contrast_factor(), 0.03f);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, BadInput, ::testing::Values(BackendKind::Reference, BackendKind::Cpu),
+                         [](const auto& test_info) { return std::string(to_string(test_info.param)); });
+
+TEST(BadInput, InvalidOptionsAndThreadsThrow) {
+  DetectorOptions nan_threshold;
+  nan_threshold.threshold = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NE(message_of([&] { Detector d(nan_threshold); }).find("threshold"), std::string::npos);
+  DetectorOptions zero_threshold;
+  zero_threshold.threshold = 0.0f;
+  EXPECT_THROW(Detector{zero_threshold}, std::invalid_argument);
+  DetectorOptions inf_sigma;
+  inf_sigma.sigma0 = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(Detector{inf_sigma}, std::invalid_argument);
+  EXPECT_THROW(Detector({}, BackendKind::Cpu, -1), std::invalid_argument);
+  EXPECT_THROW(parse_backend("gpu"), std::invalid_argument);
+  EXPECT_THROW(parse_diffusivity("g3"), std::invalid_argument);
+}
+
+TEST(BadInput, VeryLargeImageWorks) {
+  cv::Mat1b image(3000, 4000);
+  cv::randu(image, 0, 255);
+  Detector detector({}, BackendKind::Cpu, 2);
+  EXPECT_NO_THROW(detector.detect(image));
+  EXPECT_EQ(detector.plan()->level_count(), 16u);
+}
+
+TEST(Feature2D, MatchesTheDetectorAndHonoursTheMask) {
+  const cv::Mat image = test::textured_image(320, 240);
+  Detector detector({}, BackendKind::Cpu, 1);
+  const Keypoints direct = detector.detect(image);
+  cv::Ptr<cv::Feature2D> feature2d = AkazeFeature2D::create({}, BackendKind::Cpu, 1);
+  std::vector<cv::KeyPoint> keypoints;
+  feature2d->detect(image, keypoints);
+  ASSERT_EQ(keypoints.size(), direct.size());
+  ASSERT_FALSE(keypoints.empty());
+  for (std::size_t i = 0; i < keypoints.size(); ++i) {
+    EXPECT_EQ(keypoints[i].pt.x, direct[i].x);
+    EXPECT_EQ(keypoints[i].class_id, direct[i].level);
+  }
+  cv::Mat1b left_half = cv::Mat1b::zeros(image.size());
+  left_half.colRange(0, 160).setTo(255);
+  feature2d->detect(image, keypoints, left_half);
+  EXPECT_FALSE(keypoints.empty());
+  for (const cv::KeyPoint& kp : keypoints) EXPECT_LT(kp.pt.x, 160.5f);
+  EXPECT_LT(keypoints.size(), direct.size());
+}
+
+TEST(MaxKeypoints, KeepsTheStrongest) {
+  const cv::Mat image = test::textured_image(320, 240);
+  Detector all({}, BackendKind::Cpu, 1);
+  Keypoints everything = all.detect(image);
+  DetectorOptions options;
+  options.max_keypoints = 25;
+  Detector capped(options, BackendKind::Cpu, 1);
+  const Keypoints strongest = capped.detect(image);
+  ASSERT_EQ(strongest.size(), 25u);
+  std::sort(everything.begin(), everything.end(), [](auto& a, auto& b) { return a.response > b.response; });
+  float weakest_kept = strongest[0].response;
+  for (const Keypoint& kp : strongest) weakest_kept = std::min(weakest_kept, kp.response);
+  EXPECT_EQ(weakest_kept, everything[24].response);
+}
+
+}  // namespace
+}  // namespace kazeslam::scalespace

@@ -1,0 +1,25 @@
+// Synthetic test images with structure at several scales, deterministic for a seed.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace kazeslam::test {
+
+// Smoothed noise with a bright rectangle, a dark disc and a grid of small blobs: keypoints at every scale.
+inline cv::Mat textured_image(int width, int height, int seed = 7) {
+  cv::Mat1b image(height, width);
+  cv::RNG rng(static_cast<uint64_t>(seed));
+  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(image, image, cv::Size(0, 0), 2.5);
+  cv::rectangle(image, cv::Rect(width / 4, height / 4, width / 3, height / 3), cv::Scalar(230), cv::FILLED);
+  cv::circle(image, cv::Point(width * 2 / 3, height / 2), height / 8, cv::Scalar(20), cv::FILLED);
+  for (int y = height / 10; y < height; y += height / 5) {
+    for (int x = width / 10; x < width; x += width / 7) {
+      cv::circle(image, cv::Point(x, y), 2 + (x + y) % 5, cv::Scalar((x * 7 + y * 3) % 2 ? 250 : 5), cv::FILLED);
+    }
+  }
+  return image;
+}
+
+}  // namespace kazeslam::test

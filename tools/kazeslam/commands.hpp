@@ -1,0 +1,11 @@
+// The subcommands of the kazeslam program. Each registers itself on the CLI11 app and runs when chosen;
+// errors reach main() as exceptions and become one line on stderr with exit code 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace kazeslam::cli {
+
+void add_detect_command(CLI::App& app);
+
+}  // namespace kazeslam::cli
