@@ -2,6 +2,7 @@
 // and the rows of a pass spread over the TBB arena in bands. Every pixel is computed by the same
 // instructions whatever the banding, so the output does not depend on the thread count.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include "kazeslam/scalespace/stages.hpp"
 #include "scalespace/backends.hpp"
@@ -109,7 +111,7 @@ class CpuBackend final : public ScaleSpaceBackend {
       conductivity(level.smoothed, k, o.diffusivity, flow);
       times.conductivity += clock.lap_ms();
 
-      diffuse(start, flow, plan.fed_steps[i - 1], view(pingpong_buffer_, g), level.evolved);
+      diffuse(start, flow, plan.fed_steps[i - 1], level.evolved);
       times.diffusion += clock.lap_ms();
     }
 
@@ -127,17 +129,15 @@ class CpuBackend final : public ScaleSpaceBackend {
       out.clear();
       const cv::Mat1f& r = levels_[i].response;
       const int border = plan.levels[i].border;
+      std::vector<std::uint32_t>& maxima = maxima_.local();
+      maxima.resize(r.cols);
       for (int y = border; y < r.rows - border; ++y) {
-        const float* up = r[y - 1];
-        const float* row = r[y];
-        const float* down = r[y + 1];
-        for (int x = border; x < r.cols - border; ++x) {
-          const float v = row[x];
-          if (!(v > threshold)) continue;
-          if (v > row[x - 1] && v > row[x + 1] && v > up[x - 1] && v > up[x] && v > up[x + 1] &&
-              v > down[x - 1] && v > down[x] && v > down[x + 1]) {
-            out.push_back({x, y, v});
-          }
+        const std::size_t found = cpu::local_maxima_row(r[y - 1], r[y], r[y + 1], static_cast<std::size_t>(border),
+                                                        static_cast<std::size_t>(r.cols - border), threshold,
+                                                        maxima.data());
+        for (std::size_t j = 0; j < found; ++j) {
+          const auto x = static_cast<int>(maxima[j]);
+          out.push_back({x, y, r(y, x)});
         }
       }
     });
@@ -189,7 +189,6 @@ class CpuBackend final : public ScaleSpaceBackend {
     }
     const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
     flow_buffer_.resize(pixels);
-    pingpong_buffer_.resize(pixels);
     start_buffer_.resize(pixels);
     magnitude_.create(height_, width_);
     smoothed_input_.create(height_, width_);
@@ -301,34 +300,46 @@ class CpuBackend final : public ScaleSpaceBackend {
     });
   }
 
-  // The FED steps from `start`, alternating between `spare` and `result` so that the last lands in `result`.
-  void diffuse(const cv::Mat1f& start, const cv::Mat1f& flow, const std::vector<float>& taus, cv::Mat1f spare,
-               cv::Mat1f& result) {
-    if (taus.empty()) {
-      start.copyTo(result);
-      return;
-    }
-    const cv::Mat1f* source = &start;
-    for (std::size_t j = 0; j < taus.size(); ++j) {
-      cv::Mat1f& target = (taus.size() - 1 - j) % 2 == 0 ? result : spare;
-      fed_step(*source, flow, taus[j], target);
-      source = &target;
-    }
-  }
+  // The FED steps of one level from `start` into `result`, temporally blocked: each band of rows loads
+  // its rows plus a halo of one row per step, runs every step in a private buffer (the valid rows shrink
+  // by one per step on sides that are not the image border), and writes back its own rows. One parallel
+  // region per level instead of one per step, and the band stays in cache across the steps. The halo
+  // rows are computed by the same instructions as in the neighbouring band, so the result does not
+  // depend on the banding.
+  void diffuse(const cv::Mat1f& start, const cv::Mat1f& flow, const std::vector<float>& taus, cv::Mat1f& result) {
+    const int rows = start.rows;
+    const int cols = start.cols;
+    const int halo = static_cast<int>(taus.size());
+    if (halo == 0) return start.copyTo(result);
+    // Bands at least 8 halos tall keep the redundant halo work under 25%.
+    const int max_bands = std::max(1, rows / (8 * halo));
+    const int bands = std::min(max_bands, 2 * tbb::this_task_arena::max_concurrency());
+    tbb::parallel_for(0, bands, [&](int band) {
+      const int begin = rows * band / bands;
+      const int end = rows * (band + 1) / bands;
+      const int first = std::max(0, begin - halo);
+      const int last = std::min(rows, end + halo);
+      FedBuffers& buffers = fed_buffers_.local();
+      for (auto& b : buffers) b.resize(static_cast<std::size_t>(last - first) * cols);
+      const auto row_of = [&](std::vector<float>& buffer, int y) { return buffer.data() + (y - first) * cols; };
+      for (int y = first; y < last; ++y) std::copy_n(start[y], cols, row_of(buffers[0], y));
 
-  void fed_step(const cv::Mat1f& L, const cv::Mat1f& c, float tau, cv::Mat1f& out) {
-    const int n = L.cols;
-    const int last = L.rows - 1;
-    for_each_row(L.rows, n, [&](int y, RowScratch& s) {
-      float* L_centre = s.padded[0].data() + pad_;
-      float* c_centre = s.padded[1].data() + pad_;
-      std::copy_n(L[y], n, L_centre);
-      std::copy_n(c[y], n, c_centre);
-      extend_row(L_centre, n, 1, Border::Replicate);
-      extend_row(c_centre, n, 1, Border::Replicate);
-      const int up = std::max(y - 1, 0);
-      const int down = std::min(y + 1, last);
-      cpu::fed_row(L[up], L_centre, L[down], c[up], c_centre, c[down], 0.5f * tau, out[y], n);
+      int valid_begin = first;
+      int valid_end = last;
+      for (std::size_t j = 0; j < taus.size(); ++j) {
+        std::vector<float>& from = buffers[j % 2];
+        std::vector<float>& to = buffers[(j + 1) % 2];
+        if (valid_begin > 0) ++valid_begin;
+        if (valid_end < rows) --valid_end;
+        for (int y = valid_begin; y < valid_end; ++y) {
+          const int up = std::max(y - 1, 0);
+          const int down = std::min(y + 1, rows - 1);
+          cpu::fed_row(row_of(from, up), row_of(from, y), row_of(from, down), flow[up], flow[y], flow[down],
+                       0.5f * taus[j], row_of(to, y), static_cast<std::size_t>(cols));
+        }
+      }
+      std::vector<float>& final_state = buffers[taus.size() % 2];
+      for (int y = begin; y < end; ++y) std::copy_n(row_of(final_state, y), cols, result[y]);
     });
   }
 
@@ -372,11 +383,13 @@ class CpuBackend final : public ScaleSpaceBackend {
   std::vector<LevelImages> levels_;
   std::vector<Derivatives> derivatives_;
   std::vector<float> flow_buffer_;
-  std::vector<float> pingpong_buffer_;
   std::vector<float> start_buffer_;
   cv::Mat1f magnitude_;
   cv::Mat1f smoothed_input_;
   tbb::enumerable_thread_specific<RowScratch> scratch_;
+  using FedBuffers = std::array<std::vector<float>, 2>;
+  tbb::enumerable_thread_specific<FedBuffers> fed_buffers_;
+  mutable tbb::enumerable_thread_specific<std::vector<std::uint32_t>> maxima_;
   float contrast_ = 0.0f;
 };
 

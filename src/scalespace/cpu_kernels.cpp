@@ -24,21 +24,95 @@ HWY_INLINE void for_each_block(std::size_t n, const Body& body) {
   for (; x < n; ++x) body(d1, x);
 }
 
-void WeightedSumRows(const float* const* rows, const float* weights, int count, float* out, std::size_t n) {
+// kTaps > 0 fixes the tap count at compile time: the weights and row pointers are copied into locals
+// first, so that the compiler can keep them in registers (it cannot prove that `out` does not alias
+// them) and unroll the tap loop. kTaps == 0 takes the count at run time.
+template <int kTaps>
+HWY_INLINE void WeightedSumRowsFixed(const float* const* rows, const float* weights, int count, float* out,
+                                     std::size_t n) {
+  constexpr int kLocal = kTaps > 0 ? kTaps : 1;
+  const int taps = kTaps > 0 ? kTaps : count;
+  float local_weights[kLocal];
+  const float* local_rows[kLocal];
+  if constexpr (kTaps > 0) {
+    for (int i = 0; i < kTaps; ++i) {
+      local_weights[i] = weights[i];
+      local_rows[i] = rows[i];
+    }
+    weights = local_weights;
+    rows = local_rows;
+  }
   for_each_block(n, [&](auto d, std::size_t x) {
     auto sum = hn::Mul(hn::Set(d, weights[0]), hn::LoadU(d, rows[0] + x));
-    for (int i = 1; i < count; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, rows[i] + x), sum);
+    for (int i = 1; i < taps; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, rows[i] + x), sum);
     hn::StoreU(sum, d, out + x);
   });
 }
 
-void TapRow(const float* padded, const int* offsets, const float* weights, int count, float* out, std::size_t n) {
+template <int kTaps>
+HWY_INLINE void TapRowFixed(const float* padded, const int* offsets, const float* weights, int count, float* out,
+                            std::size_t n) {
+  constexpr int kLocal = kTaps > 0 ? kTaps : 1;
+  const int taps = kTaps > 0 ? kTaps : count;
+  float local_weights[kLocal];
+  int local_offsets[kLocal];
+  if constexpr (kTaps > 0) {
+    for (int i = 0; i < kTaps; ++i) {
+      local_weights[i] = weights[i];
+      local_offsets[i] = offsets[i];
+    }
+    weights = local_weights;
+    offsets = local_offsets;
+  }
   for_each_block(n, [&](auto d, std::size_t x) {
     const float* at = padded + x;
     auto sum = hn::Mul(hn::Set(d, weights[0]), hn::LoadU(d, at + offsets[0]));
-    for (int i = 1; i < count; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, at + offsets[i]), sum);
+    for (int i = 1; i < taps; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, at + offsets[i]), sum);
     hn::StoreU(sum, d, out + x);
   });
+}
+
+// The tap counts of the plan's kernels: derivative pairs, Scharr and AKAZE derivative triples, the
+// 5x5 and 9x9 Gaussians.
+#define KAZESLAM_DISPATCH_TAP_COUNT(function, count, ...) \
+  switch (count) {                                        \
+    case 2: return function<2>(__VA_ARGS__);              \
+    case 3: return function<3>(__VA_ARGS__);              \
+    case 5: return function<5>(__VA_ARGS__);              \
+    case 9: return function<9>(__VA_ARGS__);              \
+    default: return function<0>(__VA_ARGS__);             \
+  }
+
+void WeightedSumRows(const float* const* rows, const float* weights, int count, float* out, std::size_t n) {
+  KAZESLAM_DISPATCH_TAP_COUNT(WeightedSumRowsFixed, count, rows, weights, count, out, n)
+}
+
+void TapRow(const float* padded, const int* offsets, const float* weights, int count, float* out, std::size_t n) {
+  KAZESLAM_DISPATCH_TAP_COUNT(TapRowFixed, count, padded, offsets, weights, count, out, n)
+}
+
+#undef KAZESLAM_DISPATCH_TAP_COUNT
+
+std::size_t LocalMaximaRow(const float* up, const float* row, const float* down, std::size_t begin, std::size_t end,
+                           float threshold, std::uint32_t* out) {
+  std::size_t count = 0;
+  for_each_block(end - begin, [&](auto d, std::size_t offset) {
+    const std::size_t x = begin + offset;
+    const auto v = hn::LoadU(d, row + x);
+    auto is_max = hn::Gt(v, hn::Set(d, threshold));
+    for (const float* r : {up, row, down}) {
+      is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x - 1)));
+      is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x + 1)));
+    }
+    is_max = hn::And(is_max, hn::And(hn::Gt(v, hn::LoadU(d, up + x)), hn::Gt(v, hn::LoadU(d, down + x))));
+    if (hn::AllFalse(d, is_max)) return;
+    std::uint8_t bits[HWY_MAX_BYTES / sizeof(float) / 8 + 8];
+    hn::StoreMaskBits(d, is_max, bits);
+    for (std::size_t lane = 0; lane < hn::Lanes(d); ++lane) {
+      if (bits[lane / 8] >> (lane % 8) & 1) out[count++] = static_cast<std::uint32_t>(x + lane);
+    }
+  });
+  return count;
 }
 
 template <class D, class V>
@@ -78,18 +152,25 @@ void MagnitudeRow(const float* gx, const float* gy, float* out, std::size_t n) {
 
 void FedRow(const float* L_up, const float* L_centre, const float* L_down, const float* c_up, const float* c_centre,
             const float* c_down, float half_tau, float* out, std::size_t n) {
-  for_each_block(n, [&](auto d, std::size_t x) {
+  // left/right: offsets of the horizontal neighbours, 0 at the image border, where the neighbour is the
+  // pixel itself and the flux vanishes.
+  const auto step = [&](auto d, std::size_t x, std::ptrdiff_t left, std::ptrdiff_t right) {
     const auto L = hn::LoadU(d, L_centre + x);
     const auto c = hn::LoadU(d, c_centre + x);
     const auto flux_to = [&](const float* Ln, const float* cn) {
       return hn::Mul(hn::Add(c, hn::LoadU(d, cn)), hn::Sub(hn::LoadU(d, Ln), L));
     };
-    auto flux = flux_to(L_centre + x + 1, c_centre + x + 1);
-    flux = hn::Add(flux, flux_to(L_centre + x - 1, c_centre + x - 1));
+    auto flux = flux_to(L_centre + x + right, c_centre + x + right);
+    flux = hn::Add(flux, flux_to(L_centre + x + left, c_centre + x + left));
     flux = hn::Add(flux, flux_to(L_up + x, c_up + x));
     flux = hn::Add(flux, flux_to(L_down + x, c_down + x));
     hn::StoreU(hn::MulAdd(hn::Set(d, half_tau), flux, L), d, out + x);
-  });
+  };
+  const hn::CappedTag<float, 1> one;
+  if (n == 1) return step(one, 0, 0, 0);
+  step(one, 0, 0, 1);
+  for_each_block(n - 2, [&](auto d, std::size_t x) { step(d, x + 1, -1, 1); });
+  step(one, n - 1, -1, 0);
 }
 
 void DeterminantRow(const float* lxx, const float* lyy, const float* lxy, float scale, float* out, std::size_t n) {
@@ -114,6 +195,7 @@ HWY_EXPORT(ConductivityRow);
 HWY_EXPORT(MagnitudeRow);
 HWY_EXPORT(FedRow);
 HWY_EXPORT(DeterminantRow);
+HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(SimdTarget);
 
 void weighted_sum_rows(const float* const* rows, const float* weights, int count, float* out, std::size_t n) {
@@ -134,6 +216,10 @@ void fed_row(const float* L_up, const float* L_centre, const float* L_down, cons
 }
 void determinant_row(const float* lxx, const float* lyy, const float* lxy, float scale, float* out, std::size_t n) {
   HWY_DYNAMIC_DISPATCH(DeterminantRow)(lxx, lyy, lxy, scale, out, n);
+}
+std::size_t local_maxima_row(const float* up, const float* row, const float* down, std::size_t begin,
+                             std::size_t end, float threshold, std::uint32_t* out) {
+  return HWY_DYNAMIC_DISPATCH(LocalMaximaRow)(up, row, down, begin, end, threshold, out);
 }
 const char* simd_target() { return HWY_DYNAMIC_DISPATCH(SimdTarget)(); }
 

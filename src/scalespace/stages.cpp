@@ -7,15 +7,6 @@
 
 namespace kazeslam::scalespace::stages {
 
-int border_index(int i, int n, Border border) {
-  if (n == 1) return 0;
-  if (border == Border::Replicate) return std::clamp(i, 0, n - 1);
-  const int period = 2 * n - 2;
-  i %= period;
-  if (i < 0) i += period;
-  return i < n ? i : period - i;
-}
-
 cv::Mat1f separable_filter(const cv::Mat1f& in, const std::vector<float>& kx, const std::vector<float>& ky,
                            Border border) {
   const int rx = static_cast<int>(kx.size()) / 2;

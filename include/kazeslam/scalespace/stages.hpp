@@ -17,7 +17,15 @@ enum class Border {
 };
 
 // Index of the pixel that stands for coordinate i in a line of n pixels under the border rule.
-int border_index(int i, int n, Border border);
+inline int border_index(int i, int n, Border border) {
+  if (i >= 0 && i < n) return i;
+  if (n == 1) return 0;
+  if (border == Border::Replicate) return i < 0 ? 0 : n - 1;
+  const int period = 2 * n - 2;
+  i %= period;
+  if (i < 0) i += period;
+  return i < n ? i : period - i;
+}
 
 // Separable correlation: out(x,y) = sum_ij kx[i] ky[j] in(x + i - rx, y + j - ry), with rx, ry the
 // kernel radii (odd-sized kernels).
