@@ -1,0 +1,119 @@
+// Detector throughput: kazeslam's reference and cpu backends against OpenCV's AKAZE, FAST and ORB on the
+// same image, at four sizes, in one binary so that ratios come from one run. Each kazeslam benchmark also
+// reports its per-stage times (median-free means over the iterations) as counters, in milliseconds.
+//   bench_detect --benchmark_out=bench.json --benchmark_out_format=json
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "kazeslam/scalespace/detector.hpp"
+
+namespace {
+
+using kazeslam::scalespace::BackendKind;
+
+struct Size {
+  int width;
+  int height;
+};
+constexpr Size kSizes[] = {{320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
+
+// graf1.png from opencv-doc, resized (area) to the size; a textured synthetic image when it is absent.
+const cv::Mat& image_of_size(int width, int height) {
+  static std::map<std::pair<int, int>, cv::Mat> cache;
+  cv::Mat& image = cache[{width, height}];
+  if (image.empty()) {
+    const std::string path = std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png";
+    cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (grey.empty()) {
+      grey.create(480, 640, CV_8U);
+      cv::randu(grey, 0, 255);
+      cv::GaussianBlur(grey, grey, cv::Size(0, 0), 3.0);
+    }
+    cv::resize(grey, image, cv::Size(width, height), 0, 0, grey.cols > width ? cv::INTER_AREA : cv::INTER_LINEAR);
+  }
+  return image;
+}
+
+void set_size_label(benchmark::State& state, const cv::Mat& image, std::size_t keypoints) {
+  state.counters["keypoints"] = static_cast<double>(keypoints);
+  state.counters["pixels"] = static_cast<double>(image.total());
+  state.SetLabel(std::to_string(image.cols) + "x" + std::to_string(image.rows));
+}
+
+void BM_Kazeslam(benchmark::State& state, BackendKind backend, int threads) {
+  const cv::Mat& image = image_of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  kazeslam::scalespace::Detector detector({}, backend, threads);
+  std::size_t keypoints = detector.detect(image).size();
+  kazeslam::scalespace::StageTimes sum;
+  for (auto _ : state) {
+    keypoints = detector.detect(image).size();
+    const auto& t = detector.last_times();
+    sum.contrast += t.contrast;
+    sum.smoothing += t.smoothing;
+    sum.conductivity += t.conductivity;
+    sum.diffusion += t.diffusion;
+    sum.hessian += t.hessian;
+    sum.candidates += t.candidates;
+    sum.selection += t.selection;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["contrast_ms"] = sum.contrast / n;
+  state.counters["smoothing_ms"] = sum.smoothing / n;
+  state.counters["conductivity_ms"] = sum.conductivity / n;
+  state.counters["diffusion_ms"] = sum.diffusion / n;
+  state.counters["hessian_ms"] = sum.hessian / n;
+  state.counters["candidates_ms"] = sum.candidates / n;
+  state.counters["selection_ms"] = sum.selection / n;
+  set_size_label(state, image, keypoints);
+}
+
+// OpenCV runs its parallel loops on its own pool; setNumThreads bounds it for the benchmark's duration.
+void BM_OpenCv(benchmark::State& state, const cv::Ptr<cv::Feature2D>& detector, int threads) {
+  const cv::Mat& image = image_of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const int previous = cv::getNumThreads();
+  cv::setNumThreads(threads);
+  std::vector<cv::KeyPoint> keypoints;
+  detector->detect(image, keypoints);
+  for (auto _ : state) {
+    detector->detect(image, keypoints);
+    benchmark::DoNotOptimize(keypoints.data());
+  }
+  cv::setNumThreads(previous);
+  set_size_label(state, image, keypoints.size());
+}
+
+void register_all() {
+  const auto add = [](const std::string& name, auto function) {
+    auto* b = benchmark::RegisterBenchmark(name.c_str(), function);
+    for (const Size& s : kSizes) b->Args({s.width, s.height});
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
+    return b;
+  };
+  add("reference", [](benchmark::State& s) { BM_Kazeslam(s, BackendKind::Reference, 1); })->Iterations(2);
+  for (int threads : {1, 2}) {
+    const std::string suffix = "/threads:" + std::to_string(threads);
+    add("cpu" + suffix, [threads](benchmark::State& s) { BM_Kazeslam(s, BackendKind::Cpu, threads); });
+    add("opencv_akaze" + suffix, [threads](benchmark::State& s) { BM_OpenCv(s, cv::AKAZE::create(), threads); });
+  }
+  add("opencv_fast", [](benchmark::State& s) { BM_OpenCv(s, cv::FastFeatureDetector::create(), 1); });
+  add("opencv_orb", [](benchmark::State& s) { BM_OpenCv(s, cv::ORB::create(), 1); });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
