@@ -1,9 +1,10 @@
-// The cpu backend: the plan executed row by row, each row pass a Highway SIMD kernel (cpu_kernels.hpp)
-// and the rows of a pass spread over the TBB arena in bands. Every pixel is computed by the same
-// instructions whatever the banding, so the output does not depend on the thread count.
+// The cpu backend: the plan executed as passes over bands of rows. Each pass is a Highway SIMD band
+// kernel (cpu_kernels.hpp); the bands are spread over the TBB arena. Every pixel is computed by the
+// same instructions whatever the banding, so the output does not depend on the thread count.
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -22,60 +23,61 @@ namespace kazeslam::scalespace {
 namespace {
 
 using stages::Border;
-using stages::border_index;
 
-// A 1-D kernel as (offset, weight) pairs; zero weights are left out.
-struct Taps {
+// A 1-D kernel as (offset, weight) pairs without its zero weights, owning the arrays cpu::Taps points to.
+struct OwnedTaps {
   std::vector<int> offsets;
   std::vector<float> weights;
 
-  static Taps from_kernel(const std::vector<float>& kernel) {
-    Taps taps;
+  OwnedTaps() = default;
+  explicit OwnedTaps(const std::vector<float>& kernel) {
     const int radius = static_cast<int>(kernel.size()) / 2;
     for (int i = 0; i < static_cast<int>(kernel.size()); ++i) {
       if (kernel[i] != 0.0f) {
-        taps.offsets.push_back(i - radius);
-        taps.weights.push_back(kernel[i]);
+        offsets.push_back(i - radius);
+        weights.push_back(kernel[i]);
       }
     }
-    return taps;
   }
   int radius() const {
     int r = 0;
     for (int o : offsets) r = std::max(r, std::abs(o));
     return r;
   }
-  int count() const { return static_cast<int>(offsets.size()); }
+  cpu::Taps view() const { return {offsets.data(), weights.data(), static_cast<int>(offsets.size())}; }
 };
 
-struct SeparableKernel {
-  Taps vertical;
-  Taps horizontal;
-  Border border;
+struct OwnedKernel {
+  OwnedTaps vertical;
+  OwnedTaps horizontal;
+  Border border = Border::Replicate;
+
+  cpu::SeparableKernel view() const { return {vertical.view(), horizontal.view(), border}; }
+  int taps() const { return std::max(vertical.radius(), horizontal.radius()) * 2 + 1; }
 };
+
+OwnedKernel gaussian(int size, float sigma) {
+  const std::vector<float> k = stages::gaussian_kernel(size, sigma);
+  return {OwnedTaps(k), OwnedTaps(k), Border::Replicate};
+}
 
 // Bands of at least this many pixels: smaller tasks cost more in scheduling than they save.
 constexpr int kPixelsPerTask = 16384;
 
-// Per-thread row buffers, grown on first use and then reused.
-struct RowScratch {
-  std::vector<float> padded[2];
-  std::vector<float> rows[3];
-  std::vector<const float*> row_pointers;
-  std::vector<float> weights;
+cpu::Plane plane(const cv::Mat1f& m) {
+  return {const_cast<float*>(m.ptr<float>()), static_cast<std::ptrdiff_t>(m.step1()), m.cols, m.rows, 0};
+}
 
-  void reserve(int width, int pad) {
-    for (auto& p : padded) p.resize(width + 2 * pad);
-    for (auto& r : rows) r.resize(width);
+// The geometry that determines a backend's buffers and kernels.
+bool same_geometry(const ScaleSpacePlan& a, const ScaleSpacePlan& b) {
+  if (a.width != b.width || a.height != b.height || a.level_count() != b.level_count() ||
+      a.base_kernel_size != b.base_kernel_size || a.options.sigma0 != b.options.sigma0) {
+    return false;
   }
-};
-
-// Extends a row in place by `pad` pixels on each side following the border rule.
-void extend_row(float* row, int n, int pad, Border border) {
-  for (int i = 1; i <= pad; ++i) {
-    row[-i] = row[border_index(-i, n, border)];
-    row[n - 1 + i] = row[border_index(n - 1 + i, n, border)];
+  for (std::size_t i = 0; i < a.level_count(); ++i) {
+    if (a.levels[i].derivative_radius != b.levels[i].derivative_radius) return false;
   }
+  return true;
 }
 
 class CpuBackend final : public ScaleSpaceBackend {
@@ -107,8 +109,11 @@ class CpuBackend final : public ScaleSpaceBackend {
       filter(start, unit_gaussian_, level.smoothed);
       times.smoothing += clock.lap_ms();
 
-      cv::Mat1f flow = view(flow_buffer_, g);
-      conductivity(level.smoothed, k, o.diffusivity, flow);
+      const cv::Mat1f flow = view(flow_buffer_, g);
+      for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
+        cpu::conductivity_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k, o.diffusivity, y0, y1,
+                               s, plane(flow));
+      });
       times.conductivity += clock.lap_ms();
 
       diffuse(start, flow, plan.fed_steps[i - 1], level.evolved);
@@ -148,29 +153,37 @@ class CpuBackend final : public ScaleSpaceBackend {
   float contrast_factor() const override { return contrast_; }
 
  private:
+  struct Derivatives {
+    OwnedKernel dx;
+    OwnedKernel dy;
+    cv::Mat1f lx;
+    cv::Mat1f ly;
+  };
+
+  // Per-thread storage behind a cpu::Scratch.
+  struct ScratchStorage {
+    std::vector<float> padded;
+    std::array<std::vector<float>, 3> rows;
+    std::vector<const float*> row_pointers;
+    std::vector<float> area_weights;
+    std::vector<float> area_row;
+    std::array<std::vector<float>, 2> fed;
+  };
+
   // Allocates the buffers and kernels of a plan geometry; a no-op while the geometry stays the same.
   void prepare(const ScaleSpacePlan& plan) {
-    if (plan.width == width_ && plan.height == height_ && plan.levels.size() == levels_.size() &&
-        plan.options.sigma0 == sigma0_ && plan.options.derivative_factor == derivative_factor_) {
-      return;
-    }
+    if (prepared_ && same_geometry(*prepared_, plan)) return;
+    prepared_ = plan;
     width_ = plan.width;
-    height_ = plan.height;
-    sigma0_ = plan.options.sigma0;
-    derivative_factor_ = plan.options.derivative_factor;
 
-    const auto gaussian = [](int size, float sigma) {
-      const std::vector<float> k = stages::gaussian_kernel(size, sigma);
-      return SeparableKernel{Taps::from_kernel(k), Taps::from_kernel(k), Border::Replicate};
-    };
     base_gaussian_ = gaussian(plan.base_kernel_size, plan.options.sigma0);
     unit_gaussian_ = gaussian(5, 1.0f);
     const std::vector<float> scharr_smooth{3.0f, 10.0f, 3.0f};
     const std::vector<float> scharr_diff{-1.0f, 0.0f, 1.0f};
-    scharr_x_ = {Taps::from_kernel(scharr_smooth), Taps::from_kernel(scharr_diff), Border::Reflect101};
-    scharr_y_ = {Taps::from_kernel(scharr_diff), Taps::from_kernel(scharr_smooth), Border::Reflect101};
+    scharr_x_ = {OwnedTaps(scharr_smooth), OwnedTaps(scharr_diff), Border::Reflect101};
+    scharr_y_ = {OwnedTaps(scharr_diff), OwnedTaps(scharr_smooth), Border::Reflect101};
 
-    pad_ = std::max(base_gaussian_.horizontal.radius(), 2);
+    max_taps_ = std::max(base_gaussian_.taps(), unit_gaussian_.taps());
     levels_.assign(plan.level_count(), {});
     derivatives_.assign(plan.level_count(), {});
     for (std::size_t i = 0; i < plan.level_count(); ++i) {
@@ -179,84 +192,75 @@ class CpuBackend final : public ScaleSpaceBackend {
       levels_[i].smoothed.create(g.height, g.width);
       levels_[i].response.create(g.height, g.width);
       const int s = g.derivative_radius;
-      const Taps smooth = Taps::from_kernel(stages::derivative_smoothing_kernel(s));
-      const Taps diff = Taps::from_kernel(stages::derivative_difference_kernel(s));
+      const OwnedTaps smooth(stages::derivative_smoothing_kernel(s));
+      const OwnedTaps diff(stages::derivative_difference_kernel(s));
       derivatives_[i].dx = {smooth, diff, Border::Reflect101};
       derivatives_[i].dy = {diff, smooth, Border::Reflect101};
       derivatives_[i].lx.create(g.height, g.width);
       derivatives_[i].ly.create(g.height, g.width);
-      pad_ = std::max(pad_, s);
+      max_taps_ = std::max(max_taps_, derivatives_[i].dx.taps());
     }
-    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
     flow_buffer_.resize(pixels);
     start_buffer_.resize(pixels);
-    magnitude_.create(height_, width_);
-    smoothed_input_.create(height_, width_);
-    for (RowScratch& s : scratch_) s.reserve(width_, pad_);
+    magnitude_.create(plan.height, plan.width);
+    smoothed_input_.create(plan.height, plan.width);
   }
 
   static cv::Mat1f view(std::vector<float>& buffer, const LevelGeometry& g) {
     return cv::Mat1f(g.height, g.width, buffer.data());
   }
 
-  RowScratch& local_scratch() {
-    RowScratch& s = scratch_.local();
-    if (static_cast<int>(s.rows[0].size()) < width_) s.reserve(width_, pad_);
-    return s;
+  // The calling thread's scratch, grown to the plan's width and kernel sizes on first use.
+  cpu::Scratch local_scratch() {
+    ScratchStorage& s = scratch_.local();
+    const int pad = max_taps_ / 2;
+    const auto padded_size = static_cast<std::size_t>(width_ + 2 * pad);
+    if (s.padded.size() < padded_size) {
+      s.padded.resize(padded_size);
+      for (auto& r : s.rows) r.resize(width_);
+    }
+    if (s.row_pointers.size() < static_cast<std::size_t>(max_taps_)) s.row_pointers.resize(max_taps_);
+    return {s.padded.data(), pad, {s.rows[0].data(), s.rows[1].data(), s.rows[2].data()}, s.row_pointers.data()};
   }
 
-  template <class RowFunction>
-  void for_each_row(int rows, int cols, const RowFunction& row_function) {
+  // Calls band_function(y_begin, y_end, scratch) over bands covering [0, rows).
+  template <class BandFunction>
+  void for_each_band(int rows, int cols, const BandFunction& band_function) {
     const int grain = std::max(1, kPixelsPerTask / std::max(cols, 1));
     tbb::parallel_for(tbb::blocked_range<int>(0, rows, grain), [&](const tbb::blocked_range<int>& band) {
-      RowScratch& scratch = local_scratch();
-      for (int y = band.begin(); y < band.end(); ++y) row_function(y, scratch);
+      band_function(band.begin(), band.end(), local_scratch());
     });
   }
 
-  // One output row of a separable filter: the vertical taps combine source rows into a padded scratch
-  // row, the horizontal taps run along it.
-  void filter_row(const cv::Mat1f& src, int y, const SeparableKernel& k, RowScratch& scratch, float* out) const {
-    const int n = src.cols;
-    scratch.row_pointers.resize(k.vertical.count());
-    for (int j = 0; j < k.vertical.count(); ++j) {
-      scratch.row_pointers[j] = src[border_index(y + k.vertical.offsets[j], src.rows, k.border)];
-    }
-    float* mid = scratch.padded[0].data() + pad_;
-    cpu::weighted_sum_rows(scratch.row_pointers.data(), k.vertical.weights.data(), k.vertical.count(), mid, n);
-    extend_row(mid, n, pad_, k.border);
-    cpu::tap_row(mid, k.horizontal.offsets.data(), k.horizontal.weights.data(), k.horizontal.count(), out, n);
-  }
-
-  void filter(const cv::Mat1f& src, const SeparableKernel& k, cv::Mat1f& dst) {
-    for_each_row(src.rows, src.cols, [&](int y, RowScratch& s) { filter_row(src, y, k, s, dst[y]); });
+  void filter(const cv::Mat1f& src, const OwnedKernel& k, cv::Mat1f& dst) {
+    for_each_band(src.rows, src.cols, [&](int y0, int y1, const cpu::Scratch& s) {
+      cpu::filter_rows(plane(src), k.view(), y0, y1, s, plane(dst));
+    });
   }
 
   float contrast_factor(const cv::Mat1f& image, float percentile, int bins) {
+    if (image.rows < 3 || image.cols < 3) return stages::kFlatImageContrast;
     filter(image, unit_gaussian_, smoothed_input_);
     const int n = image.cols;
-    const int interior_rows = std::max(0, image.rows - 2);
-    const int interior_cols = std::max(0, n - 2);
-    if (interior_rows == 0 || interior_cols == 0) return stages::kFlatImageContrast;
-    for_each_row(interior_rows, n, [&](int row, RowScratch& s) {
-      const int y = row + 1;
-      filter_row(smoothed_input_, y, scharr_x_, s, s.rows[0].data());
-      filter_row(smoothed_input_, y, scharr_y_, s, s.rows[1].data());
-      cpu::magnitude_row(s.rows[0].data(), s.rows[1].data(), magnitude_[y], n);
+    for_each_band(image.rows, n, [&](int y0, int y1, const cpu::Scratch& s) {
+      cpu::magnitude_rows(plane(smoothed_input_), scharr_x_.view(), scharr_y_.view(), y0, y1, s, plane(magnitude_));
     });
-    const auto rows = tbb::blocked_range<int>(1, image.rows - 1, std::max(1, kPixelsPerTask / n));
+    // The interior pixels only, as in the reference; max and counts are exact in any order.
+    const auto interior = tbb::blocked_range<int>(1, image.rows - 1, std::max(1, kPixelsPerTask / n));
     const float max_magnitude = tbb::parallel_reduce(
-        rows, 0.0f,
+        interior, 0.0f,
         [&](const tbb::blocked_range<int>& band, float m) {
           for (int y = band.begin(); y < band.end(); ++y) {
-            for (int x = 1; x < n - 1; ++x) m = std::max(m, magnitude_(y, x));
+            const float* row = magnitude_[y];
+            m = std::max(m, *std::max_element(row + 1, row + n - 1));
           }
           return m;
         },
         [](float a, float b) { return std::max(a, b); });
     if (max_magnitude == 0.0f) return stages::kFlatImageContrast;
     const std::vector<long> histogram = tbb::parallel_reduce(
-        rows, std::vector<long>(bins, 0),
+        interior, std::vector<long>(bins, 0),
         [&](const tbb::blocked_range<int>& band, std::vector<long> h) {
           for (int y = band.begin(); y < band.end(); ++y) {
             for (int x = 1; x < n - 1; ++x) ++h[stages::magnitude_bin(magnitude_(y, x), max_magnitude, bins)];
@@ -270,33 +274,26 @@ class CpuBackend final : public ScaleSpaceBackend {
     return stages::contrast_from_histogram(histogram, max_magnitude, percentile);
   }
 
+  // Area resampling (an exact 2x2 mean when the sizes halve evenly), vertical taps then horizontal.
   void area_halve(const cv::Mat1f& src, cv::Mat1f& dst) {
     const auto x_taps = stages::area_taps(src.cols, dst.cols);
     const auto y_taps = stages::area_taps(src.rows, dst.rows);
-    for_each_row(dst.rows, src.cols, [&](int y, RowScratch& s) {
-      s.row_pointers.clear();
-      std::vector<float>& weights = s.weights;
-      weights.clear();
-      for (const stages::AreaTap& t : y_taps[y]) {
-        s.row_pointers.push_back(src[t.source]);
-        weights.push_back(t.weight);
+    for_each_band(dst.rows, src.cols, [&](int y0, int y1, const cpu::Scratch&) {
+      std::vector<float>& mixed = scratch_.local().area_row;
+      mixed.resize(src.cols);
+      for (int y = y0; y < y1; ++y) {
+        std::fill(mixed.begin(), mixed.end(), 0.0f);
+        for (const stages::AreaTap& t : y_taps[y]) {
+          const float* in = src[t.source];
+          for (int x = 0; x < src.cols; ++x) mixed[x] += t.weight * in[x];
+        }
+        float* out = dst[y];
+        for (int x = 0; x < dst.cols; ++x) {
+          float sum = 0.0f;
+          for (const stages::AreaTap& t : x_taps[x]) sum += t.weight * mixed[t.source];
+          out[x] = sum;
+        }
       }
-      float* mixed = s.rows[0].data();
-      cpu::weighted_sum_rows(s.row_pointers.data(), weights.data(), static_cast<int>(weights.size()), mixed, src.cols);
-      float* out = dst[y];
-      for (int x = 0; x < dst.cols; ++x) {
-        float sum = 0.0f;
-        for (const stages::AreaTap& t : x_taps[x]) sum += t.weight * mixed[t.source];
-        out[x] = sum;
-      }
-    });
-  }
-
-  void conductivity(const cv::Mat1f& smoothed, float k, Diffusivity diffusivity, cv::Mat1f& flow) {
-    for_each_row(smoothed.rows, smoothed.cols, [&](int y, RowScratch& s) {
-      filter_row(smoothed, y, scharr_x_, s, s.rows[0].data());
-      filter_row(smoothed, y, scharr_y_, s, s.rows[1].data());
-      cpu::conductivity_row(s.rows[0].data(), s.rows[1].data(), k, diffusivity, flow[y], smoothed.cols);
     });
   }
 
@@ -319,76 +316,54 @@ class CpuBackend final : public ScaleSpaceBackend {
       const int end = rows * (band + 1) / bands;
       const int first = std::max(0, begin - halo);
       const int last = std::min(rows, end + halo);
-      FedBuffers& buffers = fed_buffers_.local();
-      for (auto& b : buffers) b.resize(static_cast<std::size_t>(last - first) * cols);
-      const auto row_of = [&](std::vector<float>& buffer, int y) { return buffer.data() + (y - first) * cols; };
-      for (int y = first; y < last; ++y) std::copy_n(start[y], cols, row_of(buffers[0], y));
+      std::array<std::vector<float>, 2>& buffers = scratch_.local().fed;
+      std::array<cpu::Plane, 2> state;
+      for (int b = 0; b < 2; ++b) {
+        buffers[b].resize(static_cast<std::size_t>(last - first) * cols);
+        state[b] = {buffers[b].data(), cols, cols, rows, first};
+      }
+      for (int y = first; y < last; ++y) std::copy_n(start[y], cols, state[0].row(y));
 
       int valid_begin = first;
       int valid_end = last;
       for (std::size_t j = 0; j < taus.size(); ++j) {
-        std::vector<float>& from = buffers[j % 2];
-        std::vector<float>& to = buffers[(j + 1) % 2];
         if (valid_begin > 0) ++valid_begin;
         if (valid_end < rows) --valid_end;
-        for (int y = valid_begin; y < valid_end; ++y) {
-          const int up = std::max(y - 1, 0);
-          const int down = std::min(y + 1, rows - 1);
-          cpu::fed_row(row_of(from, up), row_of(from, y), row_of(from, down), flow[up], flow[y], flow[down],
-                       0.5f * taus[j], row_of(to, y), static_cast<std::size_t>(cols));
-        }
+        cpu::fed_rows(state[j % 2], plane(flow), 0.5f * taus[j], valid_begin, valid_end, rows, state[(j + 1) % 2]);
       }
-      std::vector<float>& final_state = buffers[taus.size() % 2];
-      for (int y = begin; y < end; ++y) std::copy_n(row_of(final_state, y), cols, result[y]);
+      const cpu::Plane& final_state = state[taus.size() % 2];
+      for (int y = begin; y < end; ++y) std::copy_n(final_state.row(y), cols, result[y]);
     });
   }
 
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
     const cv::Mat1f& smoothed = levels_[i].smoothed;
-    Derivatives& d = derivatives_[i];
-    const int n = smoothed.cols;
-    for_each_row(smoothed.rows, n, [&](int y, RowScratch& s) {
-      filter_row(smoothed, y, d.dx, s, d.lx[y]);
-      filter_row(smoothed, y, d.dy, s, d.ly[y]);
+    const Derivatives& d = derivatives_[i];
+    for_each_band(smoothed.rows, smoothed.cols, [&](int y0, int y1, const cpu::Scratch& s) {
+      cpu::filter_rows(plane(smoothed), d.dx.view(), y0, y1, s, plane(d.lx));
+      cpu::filter_rows(plane(smoothed), d.dy.view(), y0, y1, s, plane(d.ly));
     });
-    const float s = static_cast<float>(plan.levels[i].derivative_radius);
-    const float s4 = s * s * s * s;
-    for_each_row(smoothed.rows, n, [&](int y, RowScratch& scratch) {
-      float* lxx = scratch.rows[0].data();
-      float* lxy = scratch.rows[1].data();
-      float* lyy = scratch.rows[2].data();
-      filter_row(d.lx, y, d.dx, scratch, lxx);
-      filter_row(d.lx, y, d.dy, scratch, lxy);
-      filter_row(d.ly, y, d.dy, scratch, lyy);
-      cpu::determinant_row(lxx, lyy, lxy, s4, levels_[i].response[y], n);
+    const auto s = static_cast<float>(plan.levels[i].derivative_radius);
+    for_each_band(smoothed.rows, smoothed.cols, [&](int y0, int y1, const cpu::Scratch& scratch) {
+      cpu::determinant_rows(plane(d.lx), plane(d.ly), d.dx.view(), d.dy.view(), s * s * s * s, y0, y1, scratch,
+                            plane(levels_[i].response));
     });
   }
 
-  struct Derivatives {
-    SeparableKernel dx;
-    SeparableKernel dy;
-    cv::Mat1f lx;
-    cv::Mat1f ly;
-  };
-
+  std::optional<ScaleSpacePlan> prepared_;
   int width_ = 0;
-  int height_ = 0;
-  float sigma0_ = 0.0f;
-  float derivative_factor_ = 0.0f;
-  int pad_ = 0;
-  SeparableKernel base_gaussian_;
-  SeparableKernel unit_gaussian_;
-  SeparableKernel scharr_x_;
-  SeparableKernel scharr_y_;
+  int max_taps_ = 1;
+  OwnedKernel base_gaussian_;
+  OwnedKernel unit_gaussian_;
+  OwnedKernel scharr_x_;
+  OwnedKernel scharr_y_;
   std::vector<LevelImages> levels_;
   std::vector<Derivatives> derivatives_;
   std::vector<float> flow_buffer_;
   std::vector<float> start_buffer_;
   cv::Mat1f magnitude_;
   cv::Mat1f smoothed_input_;
-  tbb::enumerable_thread_specific<RowScratch> scratch_;
-  using FedBuffers = std::array<std::vector<float>, 2>;
-  tbb::enumerable_thread_specific<FedBuffers> fed_buffers_;
+  tbb::enumerable_thread_specific<ScratchStorage> scratch_;
   mutable tbb::enumerable_thread_specific<std::vector<std::uint32_t>> maxima_;
   float contrast_ = 0.0f;
 };

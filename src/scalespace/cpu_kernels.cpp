@@ -83,15 +83,141 @@ HWY_INLINE void TapRowFixed(const float* padded, const int* offsets, const float
     default: return function<0>(__VA_ARGS__);             \
   }
 
-void WeightedSumRows(const float* const* rows, const float* weights, int count, float* out, std::size_t n) {
+HWY_INLINE void WeightedSumRows(const float* const* rows, const float* weights, int count, float* out,
+                                std::size_t n) {
   KAZESLAM_DISPATCH_TAP_COUNT(WeightedSumRowsFixed, count, rows, weights, count, out, n)
 }
 
-void TapRow(const float* padded, const int* offsets, const float* weights, int count, float* out, std::size_t n) {
+HWY_INLINE void TapRow(const float* padded, const int* offsets, const float* weights, int count, float* out,
+                       std::size_t n) {
   KAZESLAM_DISPATCH_TAP_COUNT(TapRowFixed, count, padded, offsets, weights, count, out, n)
 }
 
 #undef KAZESLAM_DISPATCH_TAP_COUNT
+
+// Extends a row in place by `pad` pixels on each side following the border rule.
+HWY_INLINE void ExtendRow(float* row, int n, int pad, stages::Border border) {
+  for (int i = 1; i <= pad; ++i) {
+    row[-i] = row[stages::border_index(-i, n, border)];
+    row[n - 1 + i] = row[stages::border_index(n - 1 + i, n, border)];
+  }
+}
+
+// One output row of a separable filter: the vertical taps combine source rows into the padded scratch
+// row, the horizontal taps run along it.
+HWY_INLINE void SeparableRow(const Plane& src, const SeparableKernel& k, int y, const Scratch& scratch, float* out) {
+  for (int j = 0; j < k.vertical.count; ++j) {
+    scratch.row_pointers[j] = src.row(stages::border_index(y + k.vertical.offsets[j], src.height, k.border));
+  }
+  const auto n = static_cast<std::size_t>(src.width);
+  float* mid = scratch.padded + scratch.pad;
+  WeightedSumRows(scratch.row_pointers, k.vertical.weights, k.vertical.count, mid, n);
+  ExtendRow(mid, src.width, scratch.pad, k.border);
+  TapRow(mid, k.horizontal.offsets, k.horizontal.weights, k.horizontal.count, out, n);
+}
+
+void FilterRows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
+                const Plane& dst) {
+  for (int y = y_begin; y < y_end; ++y) SeparableRow(src, kernel, y, scratch, dst.row(y));
+}
+
+template <class D, class V>
+HWY_INLINE V Conductivity(D d, V ratio, Diffusivity diffusivity) {
+  const V one = hn::Set(d, 1.0f);
+  switch (diffusivity) {
+    case Diffusivity::PeronaMalikG1: return hn::Exp(d, hn::Neg(ratio));
+    case Diffusivity::PeronaMalikG2: return hn::Div(one, hn::Add(one, ratio));
+    case Diffusivity::Weickert: {
+      // exp(-3.315 / ratio^4) underflows to 0 where the ratio is 0, as in the scalar formula.
+      const V r2 = hn::Mul(ratio, ratio);
+      const V exponent = hn::Div(hn::Set(d, -3.315f), hn::Mul(r2, r2));
+      return hn::Sub(one, hn::Exp(d, hn::Max(exponent, hn::Set(d, -200.0f))));
+    }
+    case Diffusivity::Charbonnier: return hn::Div(one, hn::Sqrt(hn::Add(one, ratio)));
+  }
+  return one;
+}
+
+// Rows of op(d, gx, gy) over the Scharr gradients of src.
+template <class Op>
+HWY_INLINE void GradientRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y,
+                             int y_begin, int y_end, const Scratch& scratch, const Plane& dst, const Op& op) {
+  const float* gx = scratch.rows[0];
+  const float* gy = scratch.rows[1];
+  for (int y = y_begin; y < y_end; ++y) {
+    SeparableRow(src, scharr_x, y, scratch, scratch.rows[0]);
+    SeparableRow(src, scharr_y, y, scratch, scratch.rows[1]);
+    float* out = dst.row(y);
+    for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) {
+      hn::StoreU(op(d, hn::LoadU(d, gx + x), hn::LoadU(d, gy + x)), d, out + x);
+    });
+  }
+}
+
+void ConductivityRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
+                      Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& flow) {
+  const float inv_k2 = 1.0f / (k * k);
+  GradientRows(src, scharr_x, scharr_y, y_begin, y_end, scratch, flow, [&](auto d, auto vx, auto vy) {
+    const auto ratio = hn::Mul(hn::MulAdd(vx, vx, hn::Mul(vy, vy)), hn::Set(d, inv_k2));
+    return Conductivity(d, ratio, diffusivity);
+  });
+}
+
+void MagnitudeRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
+                   int y_end, const Scratch& scratch, const Plane& magnitude) {
+  GradientRows(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude,
+               [](auto, auto vx, auto vy) { return hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy))); });
+}
+
+void DeterminantRows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
+                     float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det) {
+  const float* lxx = scratch.rows[0];
+  const float* lxy = scratch.rows[1];
+  const float* lyy = scratch.rows[2];
+  for (int y = y_begin; y < y_end; ++y) {
+    SeparableRow(lx, dx, y, scratch, scratch.rows[0]);
+    SeparableRow(lx, dy, y, scratch, scratch.rows[1]);
+    SeparableRow(ly, dy, y, scratch, scratch.rows[2]);
+    float* out = det.row(y);
+    for_each_block(static_cast<std::size_t>(lx.width), [&](auto d, std::size_t x) {
+      const auto xy = hn::LoadU(d, lxy + x);
+      const auto value = hn::Sub(hn::Mul(hn::LoadU(d, lxx + x), hn::LoadU(d, lyy + x)), hn::Mul(xy, xy));
+      hn::StoreU(hn::Mul(value, hn::Set(d, scale)), d, out + x);
+    });
+  }
+}
+
+HWY_INLINE void FedRow(const float* L_up, const float* L_centre, const float* L_down, const float* c_up, const float* c_centre,
+            const float* c_down, float half_tau, float* out, std::size_t n) {
+  // left/right: offsets of the horizontal neighbours, 0 at the image border, where the neighbour is the
+  // pixel itself and the flux vanishes.
+  const auto step = [&](auto d, std::size_t x, std::ptrdiff_t left, std::ptrdiff_t right) {
+    const auto L = hn::LoadU(d, L_centre + x);
+    const auto c = hn::LoadU(d, c_centre + x);
+    const auto flux_to = [&](const float* Ln, const float* cn) {
+      return hn::Mul(hn::Add(c, hn::LoadU(d, cn)), hn::Sub(hn::LoadU(d, Ln), L));
+    };
+    auto flux = flux_to(L_centre + x + right, c_centre + x + right);
+    flux = hn::Add(flux, flux_to(L_centre + x + left, c_centre + x + left));
+    flux = hn::Add(flux, flux_to(L_up + x, c_up + x));
+    flux = hn::Add(flux, flux_to(L_down + x, c_down + x));
+    hn::StoreU(hn::MulAdd(hn::Set(d, half_tau), flux, L), d, out + x);
+  };
+  const hn::CappedTag<float, 1> one;
+  if (n == 1) return step(one, 0, 0, 0);
+  step(one, 0, 0, 1);
+  for_each_block(n - 2, [&](auto d, std::size_t x) { step(d, x + 1, -1, 1); });
+  step(one, n - 1, -1, 0);
+}
+
+void FedRows(const Plane& L, const Plane& c, float half_tau, int y_begin, int y_end, int rows, const Plane& out) {
+  for (int y = y_begin; y < y_end; ++y) {
+    const int up = y > 0 ? y - 1 : 0;
+    const int down = y + 1 < rows ? y + 1 : rows - 1;
+    FedRow(L.row(up), L.row(y), L.row(down), c.row(up), c.row(y), c.row(down), half_tau, out.row(y),
+           static_cast<std::size_t>(L.width));
+  }
+}
 
 std::size_t LocalMaximaRow(const float* up, const float* row, const float* down, std::size_t begin, std::size_t end,
                            float threshold, std::uint32_t* out) {
@@ -115,72 +241,6 @@ std::size_t LocalMaximaRow(const float* up, const float* row, const float* down,
   return count;
 }
 
-template <class D, class V>
-HWY_INLINE V Conductivity(D d, V ratio, Diffusivity diffusivity) {
-  const V one = hn::Set(d, 1.0f);
-  switch (diffusivity) {
-    case Diffusivity::PeronaMalikG1: return hn::Exp(d, hn::Neg(ratio));
-    case Diffusivity::PeronaMalikG2: return hn::Div(one, hn::Add(one, ratio));
-    case Diffusivity::Weickert: {
-      // exp(-3.315 / ratio^4) underflows to 0 where the ratio is 0, as in the scalar formula.
-      const V r2 = hn::Mul(ratio, ratio);
-      const V exponent = hn::Div(hn::Set(d, -3.315f), hn::Mul(r2, r2));
-      return hn::Sub(one, hn::Exp(d, hn::Max(exponent, hn::Set(d, -200.0f))));
-    }
-    case Diffusivity::Charbonnier: return hn::Div(one, hn::Sqrt(hn::Add(one, ratio)));
-  }
-  return one;
-}
-
-void ConductivityRow(const float* gx, const float* gy, float k, Diffusivity diffusivity, float* out, std::size_t n) {
-  const float inv_k2 = 1.0f / (k * k);
-  for_each_block(n, [&](auto d, std::size_t x) {
-    const auto vx = hn::LoadU(d, gx + x);
-    const auto vy = hn::LoadU(d, gy + x);
-    const auto ratio = hn::Mul(hn::MulAdd(vx, vx, hn::Mul(vy, vy)), hn::Set(d, inv_k2));
-    hn::StoreU(Conductivity(d, ratio, diffusivity), d, out + x);
-  });
-}
-
-void MagnitudeRow(const float* gx, const float* gy, float* out, std::size_t n) {
-  for_each_block(n, [&](auto d, std::size_t x) {
-    const auto vx = hn::LoadU(d, gx + x);
-    const auto vy = hn::LoadU(d, gy + x);
-    hn::StoreU(hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy))), d, out + x);
-  });
-}
-
-void FedRow(const float* L_up, const float* L_centre, const float* L_down, const float* c_up, const float* c_centre,
-            const float* c_down, float half_tau, float* out, std::size_t n) {
-  // left/right: offsets of the horizontal neighbours, 0 at the image border, where the neighbour is the
-  // pixel itself and the flux vanishes.
-  const auto step = [&](auto d, std::size_t x, std::ptrdiff_t left, std::ptrdiff_t right) {
-    const auto L = hn::LoadU(d, L_centre + x);
-    const auto c = hn::LoadU(d, c_centre + x);
-    const auto flux_to = [&](const float* Ln, const float* cn) {
-      return hn::Mul(hn::Add(c, hn::LoadU(d, cn)), hn::Sub(hn::LoadU(d, Ln), L));
-    };
-    auto flux = flux_to(L_centre + x + right, c_centre + x + right);
-    flux = hn::Add(flux, flux_to(L_centre + x + left, c_centre + x + left));
-    flux = hn::Add(flux, flux_to(L_up + x, c_up + x));
-    flux = hn::Add(flux, flux_to(L_down + x, c_down + x));
-    hn::StoreU(hn::MulAdd(hn::Set(d, half_tau), flux, L), d, out + x);
-  };
-  const hn::CappedTag<float, 1> one;
-  if (n == 1) return step(one, 0, 0, 0);
-  step(one, 0, 0, 1);
-  for_each_block(n - 2, [&](auto d, std::size_t x) { step(d, x + 1, -1, 1); });
-  step(one, n - 1, -1, 0);
-}
-
-void DeterminantRow(const float* lxx, const float* lyy, const float* lxy, float scale, float* out, std::size_t n) {
-  for_each_block(n, [&](auto d, std::size_t x) {
-    const auto xy = hn::LoadU(d, lxy + x);
-    const auto det = hn::Sub(hn::Mul(hn::LoadU(d, lxx + x), hn::LoadU(d, lyy + x)), hn::Mul(xy, xy));
-    hn::StoreU(hn::Mul(det, hn::Set(d, scale)), d, out + x);
-  });
-}
-
 const char* SimdTarget() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace kazeslam::scalespace::cpu::HWY_NAMESPACE
@@ -189,33 +249,32 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace kazeslam::scalespace::cpu {
 
-HWY_EXPORT(WeightedSumRows);
-HWY_EXPORT(TapRow);
-HWY_EXPORT(ConductivityRow);
-HWY_EXPORT(MagnitudeRow);
-HWY_EXPORT(FedRow);
-HWY_EXPORT(DeterminantRow);
+HWY_EXPORT(FilterRows);
+HWY_EXPORT(ConductivityRows);
+HWY_EXPORT(MagnitudeRows);
+HWY_EXPORT(DeterminantRows);
+HWY_EXPORT(FedRows);
 HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(SimdTarget);
 
-void weighted_sum_rows(const float* const* rows, const float* weights, int count, float* out, std::size_t n) {
-  HWY_DYNAMIC_DISPATCH(WeightedSumRows)(rows, weights, count, out, n);
+void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
+                 const Plane& dst) {
+  HWY_DYNAMIC_DISPATCH(FilterRows)(src, kernel, y_begin, y_end, scratch, dst);
 }
-void tap_row(const float* padded, const int* offsets, const float* weights, int count, float* out, std::size_t n) {
-  HWY_DYNAMIC_DISPATCH(TapRow)(padded, offsets, weights, count, out, n);
+void conductivity_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
+                       Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& flow) {
+  HWY_DYNAMIC_DISPATCH(ConductivityRows)(src, scharr_x, scharr_y, k, diffusivity, y_begin, y_end, scratch, flow);
 }
-void conductivity_row(const float* gx, const float* gy, float k, Diffusivity diffusivity, float* out, std::size_t n) {
-  HWY_DYNAMIC_DISPATCH(ConductivityRow)(gx, gy, k, diffusivity, out, n);
+void magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
+                    int y_end, const Scratch& scratch, const Plane& magnitude) {
+  HWY_DYNAMIC_DISPATCH(MagnitudeRows)(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude);
 }
-void magnitude_row(const float* gx, const float* gy, float* out, std::size_t n) {
-  HWY_DYNAMIC_DISPATCH(MagnitudeRow)(gx, gy, out, n);
+void determinant_rows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
+                      float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det) {
+  HWY_DYNAMIC_DISPATCH(DeterminantRows)(lx, ly, dx, dy, scale, y_begin, y_end, scratch, det);
 }
-void fed_row(const float* L_up, const float* L_centre, const float* L_down, const float* c_up,
-             const float* c_centre, const float* c_down, float half_tau, float* out, std::size_t n) {
-  HWY_DYNAMIC_DISPATCH(FedRow)(L_up, L_centre, L_down, c_up, c_centre, c_down, half_tau, out, n);
-}
-void determinant_row(const float* lxx, const float* lyy, const float* lxy, float scale, float* out, std::size_t n) {
-  HWY_DYNAMIC_DISPATCH(DeterminantRow)(lxx, lyy, lxy, scale, out, n);
+void fed_rows(const Plane& L, const Plane& c, float half_tau, int y_begin, int y_end, int rows, const Plane& out) {
+  HWY_DYNAMIC_DISPATCH(FedRows)(L, c, half_tau, y_begin, y_end, rows, out);
 }
 std::size_t local_maxima_row(const float* up, const float* row, const float* down, std::size_t begin,
                              std::size_t end, float threshold, std::uint32_t* out) {

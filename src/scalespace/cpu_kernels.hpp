@@ -1,35 +1,69 @@
-// Row kernels of the cpu backend, written once with Google Highway and dispatched at run time to the
-// best instruction set of the CPU (AVX-512, AVX2, SSE4, NEON, ...). Each works on one image row of
-// `n` pixels; "padded" inputs must be readable `pad` pixels before 0 and after n-1, where the caller has
-// extended the row by its border rule.
+// Band kernels of the cpu backend, written once with Google Highway and dispatched at run time to the
+// best instruction set of the CPU (AVX-512, AVX2, SSE4, NEON, ...). Each computes the rows
+// [y_begin, y_end) of its output; the backend spreads bands over threads. Keeping the row loop inside
+// the SIMD translation unit costs one dispatch per band instead of one per row and pass.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
 #include "kazeslam/scalespace/options.hpp"
+#include "kazeslam/scalespace/stages.hpp"
 
 namespace kazeslam::scalespace::cpu {
 
-// out[x] = sum_i weights[i] * rows[i][x]
-void weighted_sum_rows(const float* const* rows, const float* weights, int count, float* out, std::size_t n);
+// A float image in memory; row(y) is data + (y - origin) * stride, so that a buffer holding only some
+// rows of an image can be addressed with the image's row numbers.
+struct Plane {
+  float* data = nullptr;
+  std::ptrdiff_t stride = 0;  // floats
+  int width = 0;
+  int height = 0;
+  int origin = 0;
+  float* row(int y) const { return data + static_cast<std::ptrdiff_t>(y - origin) * stride; }
+};
 
-// out[x] = sum_i weights[i] * padded[x + offsets[i]]
-void tap_row(const float* padded, const int* offsets, const float* weights, int count, float* out, std::size_t n);
+// A 1-D kernel as (offset, weight) taps.
+struct Taps {
+  const int* offsets = nullptr;
+  const float* weights = nullptr;
+  int count = 0;
+};
 
-// out[x] = g(gx^2 + gy^2) for the diffusivity, with contrast factor k.
-void conductivity_row(const float* gx, const float* gy, float k, Diffusivity diffusivity, float* out, std::size_t n);
+struct SeparableKernel {
+  Taps vertical;
+  Taps horizontal;
+  stages::Border border = stages::Border::Replicate;
+};
 
-// out[x] = |(gx, gy)|
-void magnitude_row(const float* gx, const float* gy, float* out, std::size_t n);
+// Per-thread work space: `padded` holds width + 2*pad floats, each of `rows` width floats, and
+// `row_pointers` as many pointers as the longest vertical kernel.
+struct Scratch {
+  float* padded = nullptr;
+  int pad = 0;
+  float* rows[3] = {nullptr, nullptr, nullptr};
+  const float** row_pointers = nullptr;
+};
 
-// One FED step of row y: L_up, L_down, c_up, c_down are rows y-1 and y+1 (the row itself at the border,
-// which makes their flux zero); at the row's ends the missing neighbour has no flux either.
-void fed_row(const float* L_up, const float* L_centre, const float* L_down, const float* c_up,
-             const float* c_centre, const float* c_down, float half_tau, float* out, std::size_t n);
+// dst = separable correlation of src (both of the same size).
+void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
+                 const Plane& dst);
 
-// out[x] = (lxx lyy - lxy^2) * scale
-void determinant_row(const float* lxx, const float* lyy, const float* lxy, float scale, float* out, std::size_t n);
+// flow = g(|(scharr_x * src, scharr_y * src)|^2 / k^2).
+void conductivity_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
+                       Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& flow);
+
+// magnitude = |(scharr_x * src, scharr_y * src)|.
+void magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
+                    int y_end, const Scratch& scratch, const Plane& magnitude);
+
+// det = (Dx(lx) Dy(ly) - Dy(lx)^2) * scale, with lx, ly the first derivatives.
+void determinant_rows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
+                      float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det);
+
+// One FED step L -> out on rows [y_begin, y_end) of an image `rows` tall: rows y-1 and y+1 are clamped to
+// the image (no flux across its border), as are the horizontal neighbours.
+void fed_rows(const Plane& L, const Plane& c, float half_tau, int y_begin, int y_end, int rows, const Plane& out);
 
 // Writes to `out` the x in [begin, end) whose value is above the threshold and strictly above its 8
 // neighbours in the rows up, row and down (readable at begin-1 .. end); returns how many.
