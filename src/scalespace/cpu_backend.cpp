@@ -114,9 +114,14 @@ class CpuBackend final : public ScaleSpaceBackend {
         cpu::conductivity_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k, o.diffusivity, y0, y1,
                                s, plane(flow));
       });
+      const cpu::Plane across = padded_plane(conductance_across_, g);
+      const cpu::Plane down = padded_plane(conductance_down_, g);
+      for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch&) {
+        cpu::conductance_rows(plane(flow), y0, y1, across, down);
+      });
       times.conductivity += clock.lap_ms();
 
-      diffuse(start, flow, plan.fed_steps[i - 1], level.evolved);
+      diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved);
       times.diffusion += clock.lap_ms();
     }
 
@@ -202,6 +207,10 @@ class CpuBackend final : public ScaleSpaceBackend {
     }
     const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
     flow_buffer_.resize(pixels);
+    const std::size_t padded_pixels = static_cast<std::size_t>(plan.width + 2) * plan.height;
+    conductance_across_.assign(padded_pixels, 0.0f);
+    conductance_down_.assign(padded_pixels, 0.0f);
+    zero_row_.assign(static_cast<std::size_t>(plan.width + 2), 0.0f);
     start_buffer_.resize(pixels);
     magnitude_.create(plan.height, plan.width);
     smoothed_input_.create(plan.height, plan.width);
@@ -303,7 +312,8 @@ class CpuBackend final : public ScaleSpaceBackend {
   // region per level instead of one per step, and the band stays in cache across the steps. The halo
   // rows are computed by the same instructions as in the neighbouring band, so the result does not
   // depend on the banding.
-  void diffuse(const cv::Mat1f& start, const cv::Mat1f& flow, const std::vector<float>& taus, cv::Mat1f& result) {
+  void diffuse(const cv::Mat1f& start, const cpu::Plane& across, const cpu::Plane& down,
+               const std::vector<float>& taus, cv::Mat1f& result) {
     const int rows = start.rows;
     const int cols = start.cols;
     const int halo = static_cast<int>(taus.size());
@@ -316,11 +326,13 @@ class CpuBackend final : public ScaleSpaceBackend {
       const int end = rows * (band + 1) / bands;
       const int first = std::max(0, begin - halo);
       const int last = std::min(rows, end + halo);
+      // Rows padded by one finite pixel on each side, which the zero conductances at the border ignore.
+      const std::ptrdiff_t stride = cols + 2;
       std::array<std::vector<float>, 2>& buffers = scratch_.local().fed;
       std::array<cpu::Plane, 2> state;
       for (int b = 0; b < 2; ++b) {
-        buffers[b].resize(static_cast<std::size_t>(last - first) * cols);
-        state[b] = {buffers[b].data(), cols, cols, rows, first};
+        buffers[b].assign(static_cast<std::size_t>(last - first) * stride, 0.0f);
+        state[b] = {buffers[b].data() + 1, stride, cols, rows, first};
       }
       for (int y = first; y < last; ++y) std::copy_n(start[y], cols, state[0].row(y));
 
@@ -329,11 +341,17 @@ class CpuBackend final : public ScaleSpaceBackend {
       for (std::size_t j = 0; j < taus.size(); ++j) {
         if (valid_begin > 0) ++valid_begin;
         if (valid_end < rows) --valid_end;
-        cpu::fed_rows(state[j % 2], plane(flow), 0.5f * taus[j], valid_begin, valid_end, rows, state[(j + 1) % 2]);
+        cpu::fed_rows(state[j % 2], across, down, zero_row_.data(), taus[j], valid_begin, valid_end, rows,
+                      state[(j + 1) % 2]);
       }
       const cpu::Plane& final_state = state[taus.size() % 2];
       for (int y = begin; y < end; ++y) std::copy_n(final_state.row(y), cols, result[y]);
     });
+  }
+
+  // A plane of the level's size in `buffer` whose rows have one zero pixel on each side.
+  static cpu::Plane padded_plane(std::vector<float>& buffer, const LevelGeometry& g) {
+    return {buffer.data() + 1, g.width + 2, g.width, g.height, 0};
   }
 
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
@@ -360,6 +378,9 @@ class CpuBackend final : public ScaleSpaceBackend {
   std::vector<LevelImages> levels_;
   std::vector<Derivatives> derivatives_;
   std::vector<float> flow_buffer_;
+  std::vector<float> conductance_across_;
+  std::vector<float> conductance_down_;
+  std::vector<float> zero_row_;
   std::vector<float> start_buffer_;
   cv::Mat1f magnitude_;
   cv::Mat1f smoothed_input_;

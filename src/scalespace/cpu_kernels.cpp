@@ -3,6 +3,8 @@
 #define HWY_TARGET_INCLUDE "scalespace/cpu_kernels.cpp"
 #include <hwy/foreach_target.h>  // must come before highway.h
 
+#include <algorithm>
+
 #include <hwy/highway.h>
 #include <hwy/contrib/math/math-inl.h>
 
@@ -187,35 +189,51 @@ void DeterminantRows(const Plane& lx, const Plane& ly, const SeparableKernel& dx
   }
 }
 
-HWY_INLINE void FedRow(const float* L_up, const float* L_centre, const float* L_down, const float* c_up, const float* c_centre,
-            const float* c_down, float half_tau, float* out, std::size_t n) {
-  // left/right: offsets of the horizontal neighbours, 0 at the image border, where the neighbour is the
-  // pixel itself and the flux vanishes.
-  const auto step = [&](auto d, std::size_t x, std::ptrdiff_t left, std::ptrdiff_t right) {
-    const auto L = hn::LoadU(d, L_centre + x);
-    const auto c = hn::LoadU(d, c_centre + x);
-    const auto flux_to = [&](const float* Ln, const float* cn) {
-      return hn::Mul(hn::Add(c, hn::LoadU(d, cn)), hn::Sub(hn::LoadU(d, Ln), L));
-    };
-    auto flux = flux_to(L_centre + x + right, c_centre + x + right);
-    flux = hn::Add(flux, flux_to(L_centre + x + left, c_centre + x + left));
-    flux = hn::Add(flux, flux_to(L_up + x, c_up + x));
-    flux = hn::Add(flux, flux_to(L_down + x, c_down + x));
-    hn::StoreU(hn::MulAdd(hn::Set(d, half_tau), flux, L), d, out + x);
-  };
-  const hn::CappedTag<float, 1> one;
-  if (n == 1) return step(one, 0, 0, 0);
-  step(one, 0, 0, 1);
-  for_each_block(n - 2, [&](auto d, std::size_t x) { step(d, x + 1, -1, 1); });
-  step(one, n - 1, -1, 0);
+void ConductanceRows(const Plane& c, int y_begin, int y_end, const Plane& across, const Plane& down) {
+  const auto n = static_cast<std::size_t>(c.width);
+  const auto half = [](auto d, auto a, auto b) { return hn::Mul(hn::Set(d, 0.5f), hn::Add(a, b)); };
+  for (int y = y_begin; y < y_end; ++y) {
+    const float* row = c.row(y);
+    float* out = across.row(y);
+    if (n > 1) {
+      for_each_block(n - 1, [&](auto d, std::size_t x) {
+        hn::StoreU(half(d, hn::LoadU(d, row + x), hn::LoadU(d, row + x + 1)), d, out + x);
+      });
+    }
+    out[-1] = 0.0f;     // no flux across the left border: the FED step reads a(x-1) at x = 0
+    out[n - 1] = 0.0f;  // nor across the right border
+    float* below = down.row(y);
+    if (y + 1 < c.height) {
+      const float* next = c.row(y + 1);
+      for_each_block(n, [&](auto d, std::size_t x) {
+        hn::StoreU(half(d, hn::LoadU(d, row + x), hn::LoadU(d, next + x)), d, below + x);
+      });
+    } else {
+      std::fill(below, below + n, 0.0f);  // no flux across the bottom border
+    }
+  }
 }
 
-void FedRows(const Plane& L, const Plane& c, float half_tau, int y_begin, int y_end, int rows, const Plane& out) {
+void FedRows(const Plane& L, const Plane& across, const Plane& down, const float* zero_row, float tau, int y_begin,
+             int y_end, int rows, const Plane& out) {
+  const auto n = static_cast<std::size_t>(L.width);
   for (int y = y_begin; y < y_end; ++y) {
-    const int up = y > 0 ? y - 1 : 0;
-    const int down = y + 1 < rows ? y + 1 : rows - 1;
-    FedRow(L.row(up), L.row(y), L.row(down), c.row(up), c.row(y), c.row(down), half_tau, out.row(y),
-           static_cast<std::size_t>(L.width));
+    const float* centre = L.row(y);
+    const float* up = L.row(y > 0 ? y - 1 : 0);
+    const float* below = L.row(y + 1 < rows ? y + 1 : rows - 1);
+    const float* a = across.row(y);
+    const float* d_up = y > 0 ? down.row(y - 1) : zero_row;
+    const float* d_down = down.row(y);
+    float* result = out.row(y);
+    for_each_block(n, [&](auto d, std::size_t x) {
+      const auto v = hn::LoadU(d, centre + x);
+      const auto right = hn::Mul(hn::LoadU(d, a + x), hn::Sub(hn::LoadU(d, centre + x + 1), v));
+      const auto left = hn::Mul(hn::LoadU(d, a + x - 1), hn::Sub(v, hn::LoadU(d, centre + x - 1)));
+      const auto south = hn::Mul(hn::LoadU(d, d_down + x), hn::Sub(hn::LoadU(d, below + x), v));
+      const auto north = hn::Mul(hn::LoadU(d, d_up + x), hn::Sub(v, hn::LoadU(d, up + x)));
+      const auto flux = hn::Add(hn::Sub(right, left), hn::Sub(south, north));
+      hn::StoreU(hn::MulAdd(hn::Set(d, tau), flux, v), d, result + x);
+    });
   }
 }
 
@@ -253,6 +271,7 @@ HWY_EXPORT(FilterRows);
 HWY_EXPORT(ConductivityRows);
 HWY_EXPORT(MagnitudeRows);
 HWY_EXPORT(DeterminantRows);
+HWY_EXPORT(ConductanceRows);
 HWY_EXPORT(FedRows);
 HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(SimdTarget);
@@ -273,8 +292,12 @@ void determinant_rows(const Plane& lx, const Plane& ly, const SeparableKernel& d
                       float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det) {
   HWY_DYNAMIC_DISPATCH(DeterminantRows)(lx, ly, dx, dy, scale, y_begin, y_end, scratch, det);
 }
-void fed_rows(const Plane& L, const Plane& c, float half_tau, int y_begin, int y_end, int rows, const Plane& out) {
-  HWY_DYNAMIC_DISPATCH(FedRows)(L, c, half_tau, y_begin, y_end, rows, out);
+void conductance_rows(const Plane& c, int y_begin, int y_end, const Plane& across, const Plane& down) {
+  HWY_DYNAMIC_DISPATCH(ConductanceRows)(c, y_begin, y_end, across, down);
+}
+void fed_rows(const Plane& L, const Plane& across, const Plane& down, const float* zero_row, float tau, int y_begin,
+              int y_end, int rows, const Plane& out) {
+  HWY_DYNAMIC_DISPATCH(FedRows)(L, across, down, zero_row, tau, y_begin, y_end, rows, out);
 }
 std::size_t local_maxima_row(const float* up, const float* row, const float* down, std::size_t begin,
                              std::size_t end, float threshold, std::uint32_t* out) {

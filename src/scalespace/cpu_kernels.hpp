@@ -61,9 +61,17 @@ void magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const Sep
 void determinant_rows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
                       float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det);
 
-// One FED step L -> out on rows [y_begin, y_end) of an image `rows` tall: rows y-1 and y+1 are clamped to
-// the image (no flux across its border), as are the horizontal neighbours.
-void fed_rows(const Plane& L, const Plane& c, float half_tau, int y_begin, int y_end, int rows, const Plane& out);
+// The conductances between neighbours, (c_i + c_j) / 2: `across` between x and x+1, `down` between y and
+// y+1, and 0 across the borders (`across` must be writable at x = -1, which gets that 0).
+void conductance_rows(const Plane& c, int y_begin, int y_end, const Plane& across, const Plane& down);
+
+// One FED step L -> out on rows [y_begin, y_end) of an image `rows` tall, in conductance form:
+// L += tau * (a(x) (L(x+1) - L) - a(x-1) (L - L(x-1)) + b(y) (L(y+1) - L) - b(y-1) (L - L(y-1))).
+// L and `across` must be readable one pixel left and right of each row (finite values; `across` 0 on the
+// left), and `zero_row` stands for b(-1). The conductances are zero across the border, so no pixel needs
+// a special case.
+void fed_rows(const Plane& L, const Plane& across, const Plane& down, const float* zero_row, float tau, int y_begin,
+              int y_end, int rows, const Plane& out);
 
 // Writes to `out` the x in [begin, end) whose value is above the threshold and strictly above its 8
 // neighbours in the rows up, row and down (readable at begin-1 .. end); returns how many.
