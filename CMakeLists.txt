@@ -21,6 +21,7 @@ set(KAZESLAM_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 include(cmake/Warnings.cmake)
 include(GNUInstallDirs)

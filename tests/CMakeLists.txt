@@ -13,3 +13,5 @@ function(kazeslam_add_test_binary name)
 endfunction()
 
 add_subdirectory(scalespace)
+add_subdirectory(eval)
+add_subdirectory(install)

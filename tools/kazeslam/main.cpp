@@ -7,6 +7,8 @@ int main(int argc, char** argv) {
   CLI::App app{"kazeslam: AKAZE nonlinear scale space and EKF MonoSLAM tools"};
   app.require_subcommand(1);
   kazeslam::cli::add_detect_command(app);
+  kazeslam::cli::add_repeatability_command(app);
+  kazeslam::cli::add_eval_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
