@@ -14,6 +14,13 @@ HWY_BEFORE_NAMESPACE();
 namespace kazeslam::scalespace::cpu::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// Lane bodies are generic lambdas; GCC would otherwise call them out of line once per vector.
+#if defined(__GNUC__) || defined(__clang__)
+#define KAZESLAM_LANE_BODY __attribute__((always_inline))
+#else
+#define KAZESLAM_LANE_BODY
+#endif
+
 // Runs body(d, x) over whole vectors, then over the remaining pixels one lane at a time, so that every
 // kernel has a single body for the bulk and the tail.
 template <class Body>
@@ -44,7 +51,7 @@ HWY_INLINE void WeightedSumRowsFixed(const float* const* rows, const float* weig
     weights = local_weights;
     rows = local_rows;
   }
-  for_each_block(n, [&](auto d, std::size_t x) {
+  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
     auto sum = hn::Mul(hn::Set(d, weights[0]), hn::LoadU(d, rows[0] + x));
     for (int i = 1; i < taps; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, rows[i] + x), sum);
     hn::StoreU(sum, d, out + x);
@@ -66,7 +73,7 @@ HWY_INLINE void TapRowFixed(const float* padded, const int* offsets, const float
     weights = local_weights;
     offsets = local_offsets;
   }
-  for_each_block(n, [&](auto d, std::size_t x) {
+  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
     const float* at = padded + x;
     auto sum = hn::Mul(hn::Set(d, weights[0]), hn::LoadU(d, at + offsets[0]));
     for (int i = 1; i < taps; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, at + offsets[i]), sum);
@@ -150,7 +157,7 @@ HWY_INLINE void GradientRows(const Plane& src, const SeparableKernel& scharr_x, 
     SeparableRow(src, scharr_x, y, scratch, scratch.rows[0]);
     SeparableRow(src, scharr_y, y, scratch, scratch.rows[1]);
     float* out = dst.row(y);
-    for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) {
+    for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
       hn::StoreU(op(d, hn::LoadU(d, gx + x), hn::LoadU(d, gy + x)), d, out + x);
     });
   }
@@ -159,7 +166,7 @@ HWY_INLINE void GradientRows(const Plane& src, const SeparableKernel& scharr_x, 
 void ConductivityRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
                       Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& flow) {
   const float inv_k2 = 1.0f / (k * k);
-  GradientRows(src, scharr_x, scharr_y, y_begin, y_end, scratch, flow, [&](auto d, auto vx, auto vy) {
+  GradientRows(src, scharr_x, scharr_y, y_begin, y_end, scratch, flow, [&](auto d, auto vx, auto vy) KAZESLAM_LANE_BODY {
     const auto ratio = hn::Mul(hn::MulAdd(vx, vx, hn::Mul(vy, vy)), hn::Set(d, inv_k2));
     return Conductivity(d, ratio, diffusivity);
   });
@@ -168,7 +175,7 @@ void ConductivityRows(const Plane& src, const SeparableKernel& scharr_x, const S
 void MagnitudeRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
                    int y_end, const Scratch& scratch, const Plane& magnitude) {
   GradientRows(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude,
-               [](auto, auto vx, auto vy) { return hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy))); });
+               [](auto, auto vx, auto vy) KAZESLAM_LANE_BODY { return hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy))); });
 }
 
 void DeterminantRows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
@@ -181,7 +188,7 @@ void DeterminantRows(const Plane& lx, const Plane& ly, const SeparableKernel& dx
     SeparableRow(lx, dy, y, scratch, scratch.rows[1]);
     SeparableRow(ly, dy, y, scratch, scratch.rows[2]);
     float* out = det.row(y);
-    for_each_block(static_cast<std::size_t>(lx.width), [&](auto d, std::size_t x) {
+    for_each_block(static_cast<std::size_t>(lx.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
       const auto xy = hn::LoadU(d, lxy + x);
       const auto value = hn::Sub(hn::Mul(hn::LoadU(d, lxx + x), hn::LoadU(d, lyy + x)), hn::Mul(xy, xy));
       hn::StoreU(hn::Mul(value, hn::Set(d, scale)), d, out + x);
@@ -191,12 +198,12 @@ void DeterminantRows(const Plane& lx, const Plane& ly, const SeparableKernel& dx
 
 void ConductanceRows(const Plane& c, int y_begin, int y_end, const Plane& across, const Plane& down) {
   const auto n = static_cast<std::size_t>(c.width);
-  const auto half = [](auto d, auto a, auto b) { return hn::Mul(hn::Set(d, 0.5f), hn::Add(a, b)); };
+  const auto half = [](auto d, auto a, auto b) KAZESLAM_LANE_BODY { return hn::Mul(hn::Set(d, 0.5f), hn::Add(a, b)); };
   for (int y = y_begin; y < y_end; ++y) {
     const float* row = c.row(y);
     float* out = across.row(y);
     if (n > 1) {
-      for_each_block(n - 1, [&](auto d, std::size_t x) {
+      for_each_block(n - 1, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
         hn::StoreU(half(d, hn::LoadU(d, row + x), hn::LoadU(d, row + x + 1)), d, out + x);
       });
     }
@@ -205,7 +212,7 @@ void ConductanceRows(const Plane& c, int y_begin, int y_end, const Plane& across
     float* below = down.row(y);
     if (y + 1 < c.height) {
       const float* next = c.row(y + 1);
-      for_each_block(n, [&](auto d, std::size_t x) {
+      for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
         hn::StoreU(half(d, hn::LoadU(d, row + x), hn::LoadU(d, next + x)), d, below + x);
       });
     } else {
@@ -225,7 +232,7 @@ void FedRows(const Plane& L, const Plane& across, const Plane& down, const float
     const float* d_up = y > 0 ? down.row(y - 1) : zero_row;
     const float* d_down = down.row(y);
     float* result = out.row(y);
-    for_each_block(n, [&](auto d, std::size_t x) {
+    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
       const auto v = hn::LoadU(d, centre + x);
       const auto right = hn::Mul(hn::LoadU(d, a + x), hn::Sub(hn::LoadU(d, centre + x + 1), v));
       const auto left = hn::Mul(hn::LoadU(d, a + x - 1), hn::Sub(v, hn::LoadU(d, centre + x - 1)));
@@ -240,7 +247,7 @@ void FedRows(const Plane& L, const Plane& across, const Plane& down, const float
 std::size_t LocalMaximaRow(const float* up, const float* row, const float* down, std::size_t begin, std::size_t end,
                            float threshold, std::uint32_t* out) {
   std::size_t count = 0;
-  for_each_block(end - begin, [&](auto d, std::size_t offset) {
+  for_each_block(end - begin, [&](auto d, std::size_t offset) KAZESLAM_LANE_BODY {
     const std::size_t x = begin + offset;
     const auto v = hn::LoadU(d, row + x);
     auto is_max = hn::Gt(v, hn::Set(d, threshold));
