@@ -92,6 +92,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     filter(image, base_gaussian_, levels_[0].smoothed);
     levels_[0].evolved = levels_[0].smoothed;
     times.smoothing += clock.lap_ms();
+    hessian(plan, 0);
+    times.hessian += clock.lap_ms();
 
     contrast_ = contrast_factor(image, o.contrast_percentile, o.contrast_bins);
     times.contrast += clock.lap_ms();
@@ -109,24 +111,21 @@ class CpuBackend final : public ScaleSpaceBackend {
       filter(start, unit_gaussian_, level.smoothed);
       times.smoothing += clock.lap_ms();
 
-      const cv::Mat1f flow = view(flow_buffer_, g);
-      for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
-        cpu::conductivity_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k, o.diffusivity, y0, y1,
-                               s, plane(flow));
-      });
+      // The response needs only the smoothed image, which is still in cache.
+      hessian(plan, i);
+      times.hessian += clock.lap_ms();
+
       const cpu::Plane across = padded_plane(conductance_across_, g);
       const cpu::Plane down = padded_plane(conductance_down_, g);
-      for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch&) {
-        cpu::conductance_rows(plane(flow), y0, y1, across, down);
+      for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
+        cpu::conductance_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k, o.diffusivity, y0, y1,
+                              s, across, down);
       });
       times.conductivity += clock.lap_ms();
 
       diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved);
       times.diffusion += clock.lap_ms();
     }
-
-    tbb::parallel_for(std::size_t{0}, plan.level_count(), [&](std::size_t i) { hessian(plan, i); });
-    times.hessian += clock.lap_ms();
   }
 
   void find_candidates(const ScaleSpacePlan& plan, std::vector<std::vector<Candidate>>& per_level,
@@ -161,18 +160,17 @@ class CpuBackend final : public ScaleSpaceBackend {
   struct Derivatives {
     OwnedKernel dx;
     OwnedKernel dy;
-    cv::Mat1f lx;
-    cv::Mat1f ly;
   };
 
   // Per-thread storage behind a cpu::Scratch.
   struct ScratchStorage {
     std::vector<float> padded;
-    std::array<std::vector<float>, 3> rows;
+    std::array<std::vector<float>, 4> rows;
     std::vector<const float*> row_pointers;
     std::vector<float> area_weights;
     std::vector<float> area_row;
     std::array<std::vector<float>, 2> fed;
+    std::array<std::vector<float>, 2> derivatives;
   };
 
   // Allocates the buffers and kernels of a plan geometry; a no-op while the geometry stays the same.
@@ -201,12 +199,9 @@ class CpuBackend final : public ScaleSpaceBackend {
       const OwnedTaps diff(stages::derivative_difference_kernel(s));
       derivatives_[i].dx = {smooth, diff, Border::Reflect101};
       derivatives_[i].dy = {diff, smooth, Border::Reflect101};
-      derivatives_[i].lx.create(g.height, g.width);
-      derivatives_[i].ly.create(g.height, g.width);
       max_taps_ = std::max(max_taps_, derivatives_[i].dx.taps());
     }
     const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
-    flow_buffer_.resize(pixels);
     const std::size_t padded_pixels = static_cast<std::size_t>(plan.width + 2) * plan.height;
     conductance_across_.assign(padded_pixels, 0.0f);
     conductance_down_.assign(padded_pixels, 0.0f);
@@ -230,7 +225,8 @@ class CpuBackend final : public ScaleSpaceBackend {
       for (auto& r : s.rows) r.resize(width_);
     }
     if (s.row_pointers.size() < static_cast<std::size_t>(max_taps_)) s.row_pointers.resize(max_taps_);
-    return {s.padded.data(), pad, {s.rows[0].data(), s.rows[1].data(), s.rows[2].data()}, s.row_pointers.data()};
+    return {s.padded.data(), pad, {s.rows[0].data(), s.rows[1].data(), s.rows[2].data(), s.rows[3].data()},
+            s.row_pointers.data()};
   }
 
   // Calls band_function(y_begin, y_end, scratch) over bands covering [0, rows).
@@ -326,12 +322,13 @@ class CpuBackend final : public ScaleSpaceBackend {
       const int end = rows * (band + 1) / bands;
       const int first = std::max(0, begin - halo);
       const int last = std::min(rows, end + halo);
-      // Rows padded by one finite pixel on each side, which the zero conductances at the border ignore.
+      // Rows padded by one pixel on each side, which the zero conductances at the border ignore. The pads
+      // hold zeros or values of earlier levels, finite either way, so they need no reset.
       const std::ptrdiff_t stride = cols + 2;
       std::array<std::vector<float>, 2>& buffers = scratch_.local().fed;
       std::array<cpu::Plane, 2> state;
       for (int b = 0; b < 2; ++b) {
-        buffers[b].assign(static_cast<std::size_t>(last - first) * stride, 0.0f);
+        buffers[b].resize(static_cast<std::size_t>(last - first) * stride);
         state[b] = {buffers[b].data() + 1, stride, cols, rows, first};
       }
       for (int y = first; y < last; ++y) std::copy_n(start[y], cols, state[0].row(y));
@@ -354,17 +351,26 @@ class CpuBackend final : public ScaleSpaceBackend {
     return {buffer.data() + 1, g.width + 2, g.width, g.height, 0};
   }
 
+  // The response of level i in bands of at least kHessianPixelsPerTask pixels, each computing the first
+  // derivatives it needs (its rows plus the kernel radius on each side) into band buffers.
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
+    constexpr int kHessianPixelsPerTask = 65536;  // radius 4 costs 8 extra rows per ~100
     const cv::Mat1f& smoothed = levels_[i].smoothed;
     const Derivatives& d = derivatives_[i];
-    for_each_band(smoothed.rows, smoothed.cols, [&](int y0, int y1, const cpu::Scratch& s) {
-      cpu::filter_rows(plane(smoothed), d.dx.view(), y0, y1, s, plane(d.lx));
-      cpu::filter_rows(plane(smoothed), d.dy.view(), y0, y1, s, plane(d.ly));
-    });
-    const auto s = static_cast<float>(plan.levels[i].derivative_radius);
-    for_each_band(smoothed.rows, smoothed.cols, [&](int y0, int y1, const cpu::Scratch& scratch) {
-      cpu::determinant_rows(plane(d.lx), plane(d.ly), d.dx.view(), d.dy.view(), s * s * s * s, y0, y1, scratch,
-                            plane(levels_[i].response));
+    const int radius = plan.levels[i].derivative_radius;
+    const auto s = static_cast<float>(radius);
+    const int grain = std::max(1, kHessianPixelsPerTask / smoothed.cols);
+    tbb::parallel_for(tbb::blocked_range<int>(0, smoothed.rows, grain), [&](const tbb::blocked_range<int>& band) {
+      const int first = std::max(0, band.begin() - radius);
+      const int last = std::min(smoothed.rows, band.end() + radius);
+      ScratchStorage& storage = scratch_.local();
+      std::array<cpu::Plane, 2> derivative;
+      for (int j = 0; j < 2; ++j) {
+        storage.derivatives[j].resize(static_cast<std::size_t>(last - first) * smoothed.cols);
+        derivative[j] = {storage.derivatives[j].data(), smoothed.cols, smoothed.cols, smoothed.rows, first};
+      }
+      cpu::hessian_rows(plane(smoothed), d.dx.view(), d.dy.view(), radius, s * s * s * s, band.begin(), band.end(),
+                        local_scratch(), derivative[0], derivative[1], plane(levels_[i].response));
     });
   }
 
@@ -377,7 +383,6 @@ class CpuBackend final : public ScaleSpaceBackend {
   OwnedKernel scharr_y_;
   std::vector<LevelImages> levels_;
   std::vector<Derivatives> derivatives_;
-  std::vector<float> flow_buffer_;
   std::vector<float> conductance_across_;
   std::vector<float> conductance_down_;
   std::vector<float> zero_row_;

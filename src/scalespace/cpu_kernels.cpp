@@ -147,39 +147,39 @@ HWY_INLINE V Conductivity(D d, V ratio, Diffusivity diffusivity) {
   return one;
 }
 
-// Rows of op(d, gx, gy) over the Scharr gradients of src.
+// One row of op(d, gx, gy) over the Scharr gradients of src.
 template <class Op>
-HWY_INLINE void GradientRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y,
-                             int y_begin, int y_end, const Scratch& scratch, const Plane& dst, const Op& op) {
+HWY_INLINE void GradientRow(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y,
+                            const Scratch& scratch, float* out, const Op& op) {
   const float* gx = scratch.rows[0];
   const float* gy = scratch.rows[1];
-  for (int y = y_begin; y < y_end; ++y) {
-    SeparableRow(src, scharr_x, y, scratch, scratch.rows[0]);
-    SeparableRow(src, scharr_y, y, scratch, scratch.rows[1]);
-    float* out = dst.row(y);
-    for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      hn::StoreU(op(d, hn::LoadU(d, gx + x), hn::LoadU(d, gy + x)), d, out + x);
-    });
-  }
-}
-
-void ConductivityRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
-                      Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& flow) {
-  const float inv_k2 = 1.0f / (k * k);
-  GradientRows(src, scharr_x, scharr_y, y_begin, y_end, scratch, flow, [&](auto d, auto vx, auto vy) KAZESLAM_LANE_BODY {
-    const auto ratio = hn::Mul(hn::MulAdd(vx, vx, hn::Mul(vy, vy)), hn::Set(d, inv_k2));
-    return Conductivity(d, ratio, diffusivity);
+  SeparableRow(src, scharr_x, y, scratch, scratch.rows[0]);
+  SeparableRow(src, scharr_y, y, scratch, scratch.rows[1]);
+  for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    hn::StoreU(op(d, hn::LoadU(d, gx + x), hn::LoadU(d, gy + x)), d, out + x);
   });
 }
 
 void MagnitudeRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
                    int y_end, const Scratch& scratch, const Plane& magnitude) {
-  GradientRows(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude,
-               [](auto, auto vx, auto vy) KAZESLAM_LANE_BODY { return hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy))); });
+  for (int y = y_begin; y < y_end; ++y) {
+    GradientRow(src, scharr_x, scharr_y, y, scratch, magnitude.row(y), [](auto, auto vx, auto vy) KAZESLAM_LANE_BODY {
+      return hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy)));
+    });
+  }
 }
 
-void DeterminantRows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
-                     float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det) {
+void HessianRows(const Plane& smoothed, const SeparableKernel& dx, const SeparableKernel& dy, int radius,
+                 float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& lx, const Plane& ly,
+                 const Plane& det) {
+  // The second derivatives of rows [y_begin, y_end) read the first derivatives of rows up to `radius`
+  // away (or their mirror images inside the level, which lie in the same range).
+  const int first = y_begin - radius > 0 ? y_begin - radius : 0;
+  const int last = y_end + radius < smoothed.height ? y_end + radius : smoothed.height;
+  for (int y = first; y < last; ++y) {
+    SeparableRow(smoothed, dx, y, scratch, lx.row(y));
+    SeparableRow(smoothed, dy, y, scratch, ly.row(y));
+  }
   const float* lxx = scratch.rows[0];
   const float* lxy = scratch.rows[1];
   const float* lyy = scratch.rows[2];
@@ -196,24 +196,37 @@ void DeterminantRows(const Plane& lx, const Plane& ly, const SeparableKernel& dx
   }
 }
 
-void ConductanceRows(const Plane& c, int y_begin, int y_end, const Plane& across, const Plane& down) {
-  const auto n = static_cast<std::size_t>(c.width);
+void ConductanceRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
+                     Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,
+                     const Plane& down) {
+  const auto n = static_cast<std::size_t>(src.width);
+  const float inv_k2 = 1.0f / (k * k);
+  const auto conductivity_row = [&](int y, float* out) {
+    GradientRow(src, scharr_x, scharr_y, y, scratch, out, [&](auto d, auto vx, auto vy) KAZESLAM_LANE_BODY {
+      return Conductivity(d, hn::Mul(hn::MulAdd(vx, vx, hn::Mul(vy, vy)), hn::Set(d, inv_k2)), diffusivity);
+    });
+  };
   const auto half = [](auto d, auto a, auto b) KAZESLAM_LANE_BODY { return hn::Mul(hn::Set(d, 0.5f), hn::Add(a, b)); };
+  // c of rows y and y+1 alternate between two scratch rows; the band computes the row below its end
+  // once more than its neighbour does, instead of storing the conductivity image.
+  float* c_rows[2] = {scratch.rows[2], scratch.rows[3]};
+  conductivity_row(y_begin, c_rows[y_begin % 2]);
   for (int y = y_begin; y < y_end; ++y) {
-    const float* row = c.row(y);
-    float* out = across.row(y);
+    const float* c = c_rows[y % 2];
+    float* right = across.row(y);
     if (n > 1) {
       for_each_block(n - 1, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-        hn::StoreU(half(d, hn::LoadU(d, row + x), hn::LoadU(d, row + x + 1)), d, out + x);
+        hn::StoreU(half(d, hn::LoadU(d, c + x), hn::LoadU(d, c + x + 1)), d, right + x);
       });
     }
-    out[-1] = 0.0f;     // no flux across the left border: the FED step reads a(x-1) at x = 0
-    out[n - 1] = 0.0f;  // nor across the right border
+    right[-1] = 0.0f;     // no flux across the left border: the FED step reads a(x-1) at x = 0
+    right[n - 1] = 0.0f;  // nor across the right border
     float* below = down.row(y);
-    if (y + 1 < c.height) {
-      const float* next = c.row(y + 1);
+    if (y + 1 < src.height) {
+      float* c_below = c_rows[(y + 1) % 2];
+      conductivity_row(y + 1, c_below);
       for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-        hn::StoreU(half(d, hn::LoadU(d, row + x), hn::LoadU(d, next + x)), d, below + x);
+        hn::StoreU(half(d, hn::LoadU(d, c + x), hn::LoadU(d, c_below + x)), d, below + x);
       });
     } else {
       std::fill(below, below + n, 0.0f);  // no flux across the bottom border
@@ -275,9 +288,8 @@ HWY_AFTER_NAMESPACE();
 namespace kazeslam::scalespace::cpu {
 
 HWY_EXPORT(FilterRows);
-HWY_EXPORT(ConductivityRows);
 HWY_EXPORT(MagnitudeRows);
-HWY_EXPORT(DeterminantRows);
+HWY_EXPORT(HessianRows);
 HWY_EXPORT(ConductanceRows);
 HWY_EXPORT(FedRows);
 HWY_EXPORT(LocalMaximaRow);
@@ -287,20 +299,19 @@ void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, i
                  const Plane& dst) {
   HWY_DYNAMIC_DISPATCH(FilterRows)(src, kernel, y_begin, y_end, scratch, dst);
 }
-void conductivity_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
-                       Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& flow) {
-  HWY_DYNAMIC_DISPATCH(ConductivityRows)(src, scharr_x, scharr_y, k, diffusivity, y_begin, y_end, scratch, flow);
-}
 void magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
                     int y_end, const Scratch& scratch, const Plane& magnitude) {
   HWY_DYNAMIC_DISPATCH(MagnitudeRows)(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude);
 }
-void determinant_rows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
-                      float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det) {
-  HWY_DYNAMIC_DISPATCH(DeterminantRows)(lx, ly, dx, dy, scale, y_begin, y_end, scratch, det);
+void hessian_rows(const Plane& smoothed, const SeparableKernel& dx, const SeparableKernel& dy, int radius,
+                  float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& lx, const Plane& ly,
+                  const Plane& det) {
+  HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, dx, dy, radius, scale, y_begin, y_end, scratch, lx, ly, det);
 }
-void conductance_rows(const Plane& c, int y_begin, int y_end, const Plane& across, const Plane& down) {
-  HWY_DYNAMIC_DISPATCH(ConductanceRows)(c, y_begin, y_end, across, down);
+void conductance_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
+                      Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,
+                      const Plane& down) {
+  HWY_DYNAMIC_DISPATCH(ConductanceRows)(src, scharr_x, scharr_y, k, diffusivity, y_begin, y_end, scratch, across, down);
 }
 void fed_rows(const Plane& L, const Plane& across, const Plane& down, const float* zero_row, float tau, int y_begin,
               int y_end, int rows, const Plane& out) {

@@ -41,7 +41,7 @@ struct SeparableKernel {
 struct Scratch {
   float* padded = nullptr;
   int pad = 0;
-  float* rows[3] = {nullptr, nullptr, nullptr};
+  float* rows[4] = {nullptr, nullptr, nullptr, nullptr};
   const float** row_pointers = nullptr;
 };
 
@@ -49,21 +49,24 @@ struct Scratch {
 void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
                  const Plane& dst);
 
-// flow = g(|(scharr_x * src, scharr_y * src)|^2 / k^2).
-void conductivity_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
-                       Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& flow);
-
 // magnitude = |(scharr_x * src, scharr_y * src)|.
 void magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
                     int y_end, const Scratch& scratch, const Plane& magnitude);
 
-// det = (Dx(lx) Dy(ly) - Dy(lx)^2) * scale, with lx, ly the first derivatives.
-void determinant_rows(const Plane& lx, const Plane& ly, const SeparableKernel& dx, const SeparableKernel& dy,
-                      float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& det);
+// det = (Dx(Lx) Dy(Ly) - Dy(Lx)^2) * scale with Lx = Dx(smoothed), Ly = Dy(smoothed), for rows
+// [y_begin, y_end). lx and ly are band buffers for the first derivatives of rows
+// [y_begin - radius, y_end + radius) clipped to the level (planes with the level's height, addressed by
+// level row numbers), `radius` the vertical reach of dx and dy.
+void hessian_rows(const Plane& smoothed, const SeparableKernel& dx, const SeparableKernel& dy, int radius,
+                  float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& lx, const Plane& ly,
+                  const Plane& det);
 
-// The conductances between neighbours, (c_i + c_j) / 2: `across` between x and x+1, `down` between y and
-// y+1, and 0 across the borders (`across` must be writable at x = -1, which gets that 0).
-void conductance_rows(const Plane& c, int y_begin, int y_end, const Plane& across, const Plane& down);
+// The conductances between neighbours, (c_i + c_j) / 2 with c = g(|(scharr_x * src, scharr_y * src)|^2 / k^2):
+// `across` between x and x+1, `down` between y and y+1, 0 across the borders (`across` must be writable at
+// x = -1, which gets that 0). Uses all four scratch rows.
+void conductance_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
+                      Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,
+                      const Plane& down);
 
 // One FED step L -> out on rows [y_begin, y_end) of an image `rows` tall, in conductance form:
 // L += tau * (a(x) (L(x+1) - L) - a(x-1) (L - L(x-1)) + b(y) (L(y+1) - L) - b(y-1) (L - L(y-1))).
