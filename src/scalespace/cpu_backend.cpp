@@ -90,7 +90,6 @@ class CpuBackend final : public ScaleSpaceBackend {
     Stopwatch clock;
 
     filter(image, base_gaussian_, levels_[0].smoothed);
-    levels_[0].evolved = levels_[0].smoothed;
     times.smoothing += clock.lap_ms();
     hessian(plan, 0);
     times.hessian += clock.lap_ms();
@@ -104,7 +103,7 @@ class CpuBackend final : public ScaleSpaceBackend {
       LevelImages& level = levels_[i];
       cv::Mat1f start = levels_[i - 1].evolved;
       if (plan.starts_octave(i)) {
-        start = view(start_buffer_, g);
+        start = start_(cv::Rect(0, 0, g.width, g.height));
         area_halve(levels_[i - 1].evolved, start);
         k *= 0.75f;
       }
@@ -188,11 +187,12 @@ class CpuBackend final : public ScaleSpaceBackend {
 
     max_taps_ = std::max(base_gaussian_.taps(), unit_gaussian_.taps());
     levels_.assign(plan.level_count(), {});
+    evolved_storage_.assign(plan.level_count(), {});
     derivatives_.assign(plan.level_count(), {});
     for (std::size_t i = 0; i < plan.level_count(); ++i) {
       const LevelGeometry& g = plan.levels[i];
-      levels_[i].evolved.create(g.height, g.width);
-      levels_[i].smoothed.create(g.height, g.width);
+      levels_[i].evolved = padded_image(evolved_storage_[i], g.width, g.height);
+      levels_[i].smoothed = i == 0 ? levels_[0].evolved : cv::Mat1f(g.height, g.width);
       levels_[i].response.create(g.height, g.width);
       const int s = g.derivative_radius;
       const OwnedTaps smooth(stages::derivative_smoothing_kernel(s));
@@ -201,19 +201,15 @@ class CpuBackend final : public ScaleSpaceBackend {
       derivatives_[i].dy = {diff, smooth, Border::Reflect101};
       max_taps_ = std::max(max_taps_, derivatives_[i].dx.taps());
     }
-    const std::size_t pixels = static_cast<std::size_t>(plan.width) * plan.height;
     const std::size_t padded_pixels = static_cast<std::size_t>(plan.width + 2) * plan.height;
     conductance_across_.assign(padded_pixels, 0.0f);
     conductance_down_.assign(padded_pixels, 0.0f);
     zero_row_.assign(static_cast<std::size_t>(plan.width + 2), 0.0f);
-    start_buffer_.resize(pixels);
+    start_ = padded_image(start_storage_, plan.width, plan.height);
     magnitude_.create(plan.height, plan.width);
     smoothed_input_.create(plan.height, plan.width);
   }
 
-  static cv::Mat1f view(std::vector<float>& buffer, const LevelGeometry& g) {
-    return cv::Mat1f(g.height, g.width, buffer.data());
-  }
 
   // The calling thread's scratch, grown to the plan's width and kernel sizes on first use.
   cpu::Scratch local_scratch() {
@@ -308,6 +304,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   // region per level instead of one per step, and the band stays in cache across the steps. The halo
   // rows are computed by the same instructions as in the neighbouring band, so the result does not
   // depend on the banding.
+  // `start` and `result` are padded images (padded_image).
   void diffuse(const cv::Mat1f& start, const cpu::Plane& across, const cpu::Plane& down,
                const std::vector<float>& taus, cv::Mat1f& result) {
     const int rows = start.rows;
@@ -331,19 +328,22 @@ class CpuBackend final : public ScaleSpaceBackend {
         buffers[b].resize(static_cast<std::size_t>(last - first) * stride);
         state[b] = {buffers[b].data() + 1, stride, cols, rows, first};
       }
-      for (int y = first; y < last; ++y) std::copy_n(start[y], cols, state[0].row(y));
-
+      // The first step reads the start image and the last writes the result, both padded like the buffers.
       int valid_begin = first;
       int valid_end = last;
       for (std::size_t j = 0; j < taus.size(); ++j) {
         if (valid_begin > 0) ++valid_begin;
         if (valid_end < rows) --valid_end;
-        cpu::fed_rows(state[j % 2], across, down, zero_row_.data(), taus[j], valid_begin, valid_end, rows,
-                      state[(j + 1) % 2]);
+        const cpu::Plane& from = j == 0 ? plane(start) : state[(j - 1) % 2];
+        const cpu::Plane& to = j + 1 == taus.size() ? plane(result) : state[j % 2];
+        cpu::fed_rows(from, across, down, zero_row_.data(), taus[j], valid_begin, valid_end, rows, to);
       }
-      const cpu::Plane& final_state = state[taus.size() % 2];
-      for (int y = begin; y < end; ++y) std::copy_n(final_state.row(y), cols, result[y]);
     });
+  }
+
+  static cv::Mat1f padded_image(std::vector<float>& storage, int width, int height) {
+    storage.assign(static_cast<std::size_t>(width + 2) * height, 0.0f);
+    return cv::Mat1f(height, width, storage.data() + 1, static_cast<std::size_t>(width + 2) * sizeof(float));
   }
 
   // A plane of the level's size in `buffer` whose rows have one zero pixel on each side.
@@ -386,7 +386,11 @@ class CpuBackend final : public ScaleSpaceBackend {
   std::vector<float> conductance_across_;
   std::vector<float> conductance_down_;
   std::vector<float> zero_row_;
-  std::vector<float> start_buffer_;
+  // The FED reads one pixel beyond each row end of its start image and its result: these images live in
+  // zero-initialised storage with a pad pixel on each side of every row (the FED writes only inside).
+  std::vector<std::vector<float>> evolved_storage_;
+  std::vector<float> start_storage_;
+  cv::Mat1f start_;
   cv::Mat1f magnitude_;
   cv::Mat1f smoothed_input_;
   tbb::enumerable_thread_specific<ScratchStorage> scratch_;

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <cstdint>
+#include <cstring>
 #include <optional>
+
+#include <tbb/parallel_for.h>
 
 namespace kazeslam::scalespace {
 
@@ -16,14 +20,21 @@ struct Pixel {
 
 // The first kept pixel in raster order inside the window [x-r, x+r) x [y-r, y+r) that lies within
 // distance r of (x, y): AKAZE's neighbour search, whose half-open window the reference behaviour keeps.
-std::optional<Pixel> first_kept_neighbour(const cv::Mat1b& kept, int x, int y, int r) {
-  const int y_end = std::min(y + r, kept.rows);
+// Kept pixels are sparse, so each window row is first tested eight bytes at a time.
+std::optional<Pixel> first_kept_neighbour(const OccupancyMask& kept, int x, int y, int r) {
+  const int y_end = std::min(y + r, kept.height);
   const int x_begin = std::max(x - r, 0);
-  const int x_end = std::min(x + r, kept.cols);
+  const int x_end = std::min(x + r, kept.width);
   for (int j = std::max(y - r, 0); j < y_end; ++j) {
-    const uchar* row = kept.ptr<uchar>(j);
-    for (int i = x_begin; i < x_end; ++i) {
-      if (row[i] && (i - x) * (i - x) + (j - y) * (j - y) <= r * r) return Pixel{i, j};
+    const std::uint8_t* row = kept.row(j);
+    for (int i = x_begin; i < x_end; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, row + i, sizeof word);  // the mask rows are padded for this read
+      if (x_end - i < 8) word &= (std::uint64_t{1} << (8 * (x_end - i))) - 1;  // little-endian byte order
+      if (word == 0) continue;
+      for (int k = i; k < std::min(i + 8, x_end); ++k) {
+        if (row[k] && (k - x) * (k - x) + (j - y) * (j - y) <= r * r) return Pixel{k, j};
+      }
     }
   }
   return std::nullopt;
@@ -37,22 +48,23 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
   kept_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const LevelGeometry& g = plan.levels[i];
-    if (kept_[i].rows != g.height || kept_[i].cols != g.width) kept_[i] = cv::Mat1b::zeros(g.height, g.width);
+    if (kept_[i].height != g.height || kept_[i].width != g.width) kept_[i] = OccupancyMask(g.width, g.height);
   }
   const auto response = [&](std::size_t level, Pixel p) { return backend.level(level).response(p.y, p.x); };
 
   // Same level: a candidate replaces the first kept neighbour it beats, and is dropped otherwise.
-  for (std::size_t i = 0; i < n; ++i) {
+  // Levels are independent here.
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
     const int r = plan.levels[i].derivative_radius;
     for (const Candidate& c : candidates[i]) {
       if (const auto rival = first_kept_neighbour(kept_[i], c.x, c.y, r)) {
         if (!(c.response > response(i, *rival))) continue;
-        kept_[i](rival->y, rival->x) = 0;
+        kept_[i].at(rival->x, rival->y) = 0;
       }
-      kept_[i](c.y, c.x) = 1;
+      kept_[i].at(c.x, c.y) = 1;
     }
-  }
-  const auto is_kept = [&](std::size_t level, const Candidate& c) { return kept_[level](c.y, c.x) != 0; };
+  });
+  const auto is_kept = [&](std::size_t level, const Candidate& c) { return kept_[level].at(c.x, c.y) != 0; };
 
   // Each level removes the weaker neighbours it has on the level below ...
   for (std::size_t i = 1; i < n; ++i) {
@@ -61,7 +73,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     for (const Candidate& c : candidates[i]) {
       if (!is_kept(i, c)) continue;
       if (const auto below = first_kept_neighbour(kept_[i - 1], c.x * ratio, c.y * ratio, r)) {
-        if (c.response > response(i - 1, *below)) kept_[i - 1](below->y, below->x) = 0;
+        if (c.response > response(i - 1, *below)) kept_[i - 1].at(below->x, below->y) = 0;
       }
     }
   }
@@ -72,13 +84,16 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     for (const Candidate& c : candidates[i]) {
       if (!is_kept(i, c)) continue;
       if (const auto above = first_kept_neighbour(kept_[i + 1], c.x / ratio, c.y / ratio, r)) {
-        if (c.response > response(i + 1, *above)) kept_[i + 1](above->y, above->x) = 0;
+        if (c.response > response(i + 1, *above)) kept_[i + 1].at(above->x, above->y) = 0;
       }
     }
   }
 
-  Keypoints keypoints;
-  for (std::size_t i = 0; i < n; ++i) {
+  // Sub-pixel refinement, level by level in parallel, concatenated in level order.
+  per_level_.resize(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    Keypoints& keypoints = per_level_[i];
+    keypoints.clear();
     const LevelGeometry& g = plan.levels[i];
     const cv::Mat1f& det = backend.level(i).response;
     for (const Candidate& c : candidates[i]) {
@@ -111,8 +126,10 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
       kp.level = static_cast<int>(i);
       keypoints.push_back(kp);
     }
-    for (const Candidate& c : candidates[i]) kept_[i](c.y, c.x) = 0;
-  }
+    for (const Candidate& c : candidates[i]) kept_[i].at(c.x, c.y) = 0;
+  });
+  Keypoints keypoints;
+  for (const Keypoints& level : per_level_) keypoints.insert(keypoints.end(), level.begin(), level.end());
   return keypoints;
 }
 
