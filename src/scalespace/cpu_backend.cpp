@@ -127,28 +127,12 @@ class CpuBackend final : public ScaleSpaceBackend {
     }
   }
 
+  // The candidates were found in compute(), band by band while each band's response was in cache.
   void find_candidates(const ScaleSpacePlan& plan, std::vector<std::vector<Candidate>>& per_level,
                        StageTimes& times) const override {
     Stopwatch clock;
     per_level.resize(plan.level_count());
-    const float threshold = plan.options.threshold;
-    tbb::parallel_for(std::size_t{0}, plan.level_count(), [&](std::size_t i) {
-      std::vector<Candidate>& out = per_level[i];
-      out.clear();
-      const cv::Mat1f& r = levels_[i].response;
-      const int border = plan.levels[i].border;
-      std::vector<std::uint32_t>& maxima = maxima_.local();
-      maxima.resize(r.cols);
-      for (int y = border; y < r.rows - border; ++y) {
-        const std::size_t found = cpu::local_maxima_row(r[y - 1], r[y], r[y + 1], static_cast<std::size_t>(border),
-                                                        static_cast<std::size_t>(r.cols - border), threshold,
-                                                        maxima.data());
-        for (std::size_t j = 0; j < found; ++j) {
-          const auto x = static_cast<int>(maxima[j]);
-          out.push_back({x, y, r(y, x)});
-        }
-      }
-    });
+    for (std::size_t i = 0; i < plan.level_count(); ++i) per_level[i] = candidates_[i];
     times.candidates += clock.lap_ms();
   }
 
@@ -170,6 +154,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<float> area_row;
     std::array<std::vector<float>, 2> fed;
     std::array<std::vector<float>, 2> derivatives;
+    std::vector<std::uint32_t> maxima;
   };
 
   // Allocates the buffers and kernels of a plan geometry; a no-op while the geometry stays the same.
@@ -188,6 +173,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     max_taps_ = std::max(base_gaussian_.taps(), unit_gaussian_.taps());
     levels_.assign(plan.level_count(), {});
     evolved_storage_.assign(plan.level_count(), {});
+    candidates_.assign(plan.level_count(), {});
     derivatives_.assign(plan.level_count(), {});
     for (std::size_t i = 0; i < plan.level_count(); ++i) {
       const LevelGeometry& g = plan.levels[i];
@@ -356,22 +342,58 @@ class CpuBackend final : public ScaleSpaceBackend {
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
     constexpr int kHessianPixelsPerTask = 65536;  // radius 4 costs 8 extra rows per ~100
     const cv::Mat1f& smoothed = levels_[i].smoothed;
+    const cv::Mat1f& response = levels_[i].response;
     const Derivatives& d = derivatives_[i];
     const int radius = plan.levels[i].derivative_radius;
     const auto s = static_cast<float>(radius);
-    const int grain = std::max(1, kHessianPixelsPerTask / smoothed.cols);
-    tbb::parallel_for(tbb::blocked_range<int>(0, smoothed.rows, grain), [&](const tbb::blocked_range<int>& band) {
-      const int first = std::max(0, band.begin() - radius);
-      const int last = std::min(smoothed.rows, band.end() + radius);
+    const int rows = smoothed.rows;
+    const int band_rows = std::max(1, kHessianPixelsPerTask / smoothed.cols);
+    const int bands = (rows + band_rows - 1) / band_rows;
+    band_candidates_.resize(std::max<std::size_t>(band_candidates_.size(), bands));
+    tbb::parallel_for(0, bands, [&](int band) {
+      const int begin = band * band_rows;
+      const int end = std::min(rows, begin + band_rows);
+      const int first = std::max(0, begin - radius);
+      const int last = std::min(rows, end + radius);
       ScratchStorage& storage = scratch_.local();
       std::array<cpu::Plane, 2> derivative;
       for (int j = 0; j < 2; ++j) {
         storage.derivatives[j].resize(static_cast<std::size_t>(last - first) * smoothed.cols);
-        derivative[j] = {storage.derivatives[j].data(), smoothed.cols, smoothed.cols, smoothed.rows, first};
+        derivative[j] = {storage.derivatives[j].data(), smoothed.cols, smoothed.cols, rows, first};
       }
-      cpu::hessian_rows(plane(smoothed), d.dx.view(), d.dy.view(), radius, s * s * s * s, band.begin(), band.end(),
-                        local_scratch(), derivative[0], derivative[1], plane(levels_[i].response));
+      cpu::hessian_rows(plane(smoothed), d.dx.view(), d.dy.view(), radius, s * s * s * s, begin, end,
+                        local_scratch(), derivative[0], derivative[1], plane(response));
+      // The band's inner rows have their 3x3 neighbourhoods in the band; its first and last rows wait for
+      // the neighbouring bands.
+      band_candidates_[band].clear();
+      append_maxima(plan, i, begin + 1, end - 1, band_candidates_[band]);
     });
+    std::vector<Candidate>& out = candidates_[i];
+    out.clear();
+    for (int band = 0; band < bands; ++band) {
+      const int begin = band * band_rows;
+      const int end = std::min(rows, begin + band_rows);
+      append_maxima(plan, i, begin, std::min(begin + 1, end), out);
+      out.insert(out.end(), band_candidates_[band].begin(), band_candidates_[band].end());
+      if (end - 1 > begin) append_maxima(plan, i, end - 1, end, out);
+    }
+  }
+
+  // Appends the thresholded 3x3 maxima of rows [y_begin, y_end) of level i's response, inside its border.
+  void append_maxima(const ScaleSpacePlan& plan, std::size_t i, int y_begin, int y_end, std::vector<Candidate>& out) {
+    const cv::Mat1f& r = levels_[i].response;
+    const int border = plan.levels[i].border;
+    std::vector<std::uint32_t>& maxima = scratch_.local().maxima;
+    maxima.resize(r.cols);
+    for (int y = std::max(y_begin, border); y < std::min(y_end, r.rows - border); ++y) {
+      const std::size_t found =
+          cpu::local_maxima_row(r[y - 1], r[y], r[y + 1], static_cast<std::size_t>(border),
+                                static_cast<std::size_t>(r.cols - border), plan.options.threshold, maxima.data());
+      for (std::size_t j = 0; j < found; ++j) {
+        const auto x = static_cast<int>(maxima[j]);
+        out.push_back({x, y, r(y, x)});
+      }
+    }
   }
 
   std::optional<ScaleSpacePlan> prepared_;
@@ -394,7 +416,8 @@ class CpuBackend final : public ScaleSpaceBackend {
   cv::Mat1f magnitude_;
   cv::Mat1f smoothed_input_;
   tbb::enumerable_thread_specific<ScratchStorage> scratch_;
-  mutable tbb::enumerable_thread_specific<std::vector<std::uint32_t>> maxima_;
+  std::vector<std::vector<Candidate>> candidates_;
+  std::vector<std::vector<Candidate>> band_candidates_;
   float contrast_ = 0.0f;
 };
 

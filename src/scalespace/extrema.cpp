@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <cstdint>
-#include <cstring>
+#include <bit>
 #include <optional>
 
 #include <tbb/parallel_for.h>
@@ -20,20 +20,15 @@ struct Pixel {
 
 // The first kept pixel in raster order inside the window [x-r, x+r) x [y-r, y+r) that lies within
 // distance r of (x, y): AKAZE's neighbour search, whose half-open window the reference behaviour keeps.
-// Kept pixels are sparse, so each window row is first tested eight bytes at a time.
 std::optional<Pixel> first_kept_neighbour(const OccupancyMask& kept, int x, int y, int r) {
-  const int y_end = std::min(y + r, kept.height);
+  const int y_end = std::min(y + r, kept.height());
   const int x_begin = std::max(x - r, 0);
-  const int x_end = std::min(x + r, kept.width);
+  const int x_end = std::min(x + r, kept.width());
   for (int j = std::max(y - r, 0); j < y_end; ++j) {
-    const std::uint8_t* row = kept.row(j);
-    for (int i = x_begin; i < x_end; i += 8) {
-      std::uint64_t word;
-      std::memcpy(&word, row + i, sizeof word);  // the mask rows are padded for this read
-      if (x_end - i < 8) word &= (std::uint64_t{1} << (8 * (x_end - i))) - 1;  // little-endian byte order
-      if (word == 0) continue;
-      for (int k = i; k < std::min(i + 8, x_end); ++k) {
-        if (row[k] && (k - x) * (k - x) + (j - y) * (j - y) <= r * r) return Pixel{k, j};
+    for (int i = x_begin; i < x_end; i += 64) {
+      for (std::uint64_t bits = kept.bits(i, j, std::min(64, x_end - i)); bits != 0; bits &= bits - 1) {
+        const int k = i + std::countr_zero(bits);
+        if ((k - x) * (k - x) + (j - y) * (j - y) <= r * r) return Pixel{k, j};
       }
     }
   }
@@ -48,7 +43,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
   kept_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const LevelGeometry& g = plan.levels[i];
-    if (kept_[i].height != g.height || kept_[i].width != g.width) kept_[i] = OccupancyMask(g.width, g.height);
+    if (kept_[i].height() != g.height || kept_[i].width() != g.width) kept_[i] = OccupancyMask(g.width, g.height);
   }
   const auto response = [&](std::size_t level, Pixel p) { return backend.level(level).response(p.y, p.x); };
 
@@ -59,12 +54,12 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     for (const Candidate& c : candidates[i]) {
       if (const auto rival = first_kept_neighbour(kept_[i], c.x, c.y, r)) {
         if (!(c.response > response(i, *rival))) continue;
-        kept_[i].at(rival->x, rival->y) = 0;
+        kept_[i].clear(rival->x, rival->y);
       }
-      kept_[i].at(c.x, c.y) = 1;
+      kept_[i].set(c.x, c.y);
     }
   });
-  const auto is_kept = [&](std::size_t level, const Candidate& c) { return kept_[level].at(c.x, c.y) != 0; };
+  const auto is_kept = [&](std::size_t level, const Candidate& c) { return kept_[level].test(c.x, c.y); };
 
   // Each level removes the weaker neighbours it has on the level below ...
   for (std::size_t i = 1; i < n; ++i) {
@@ -73,7 +68,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     for (const Candidate& c : candidates[i]) {
       if (!is_kept(i, c)) continue;
       if (const auto below = first_kept_neighbour(kept_[i - 1], c.x * ratio, c.y * ratio, r)) {
-        if (c.response > response(i - 1, *below)) kept_[i - 1].at(below->x, below->y) = 0;
+        if (c.response > response(i - 1, *below)) kept_[i - 1].clear(below->x, below->y);
       }
     }
   }
@@ -84,7 +79,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     for (const Candidate& c : candidates[i]) {
       if (!is_kept(i, c)) continue;
       if (const auto above = first_kept_neighbour(kept_[i + 1], c.x / ratio, c.y / ratio, r)) {
-        if (c.response > response(i + 1, *above)) kept_[i + 1].at(above->x, above->y) = 0;
+        if (c.response > response(i + 1, *above)) kept_[i + 1].clear(above->x, above->y);
       }
     }
   }
@@ -126,7 +121,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
       kp.level = static_cast<int>(i);
       keypoints.push_back(kp);
     }
-    for (const Candidate& c : candidates[i]) kept_[i].at(c.x, c.y) = 0;
+    for (const Candidate& c : candidates[i]) kept_[i].clear(c.x, c.y);
   });
   Keypoints keypoints;
   for (const Keypoints& level : per_level_) keypoints.insert(keypoints.end(), level.begin(), level.end());

@@ -14,17 +14,38 @@ namespace kazeslam::scalespace {
 // Follows AKAZE's reference order exactly (reference.md section 1, step 8): within a level, candidates
 // are visited in raster order and compared with the first kept candidate inside the radius-s window;
 // then each level prunes the level below, and finally each level prunes the level above.
-// One byte per pixel of a level: 1 where a candidate is kept. Rows carry 8 bytes of padding so that
-// the neighbour search can test eight pixels at once anywhere in a row.
-struct OccupancyMask {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> bytes;
-
+// One bit per pixel of a level: set where a candidate is kept. A level-0 mask at 640x480 is 38 KB, so the
+// masks of all levels stay in cache while the neighbour searches hop between them. Rows carry one spare
+// word so that a window can be read as two words anywhere in a row.
+class OccupancyMask {
+ public:
   OccupancyMask() = default;
-  OccupancyMask(int w, int h) : width(w), height(h), bytes(static_cast<std::size_t>(w + 8) * h, 0) {}
-  const std::uint8_t* row(int y) const { return bytes.data() + static_cast<std::size_t>(y) * (width + 8); }
-  std::uint8_t& at(int x, int y) { return bytes[static_cast<std::size_t>(y) * (width + 8) + x]; }
+  OccupancyMask(int width, int height)
+      : width_(width), height_(height), words_per_row_(width / 64 + 2),
+        words_(static_cast<std::size_t>(words_per_row_) * height, 0) {}
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  bool test(int x, int y) const { return (row(y)[x / 64] >> (x % 64)) & 1; }
+  void set(int x, int y) { mutable_row(y)[x / 64] |= std::uint64_t{1} << (x % 64); }
+  void clear(int x, int y) { mutable_row(y)[x / 64] &= ~(std::uint64_t{1} << (x % 64)); }
+  // The bits of pixels [x, x + count) of row y, count <= 64, pixel x in bit 0.
+  std::uint64_t bits(int x, int y, int count) const {
+    const std::uint64_t* r = row(y) + x / 64;
+    const int shift = x % 64;
+    std::uint64_t value = r[0] >> shift;
+    if (shift != 0) value |= r[1] << (64 - shift);
+    return count == 64 ? value : value & ((std::uint64_t{1} << count) - 1);
+  }
+
+ private:
+  const std::uint64_t* row(int y) const { return words_.data() + static_cast<std::size_t>(y) * words_per_row_; }
+  std::uint64_t* mutable_row(int y) { return words_.data() + static_cast<std::size_t>(y) * words_per_row_; }
+
+  int width_ = 0;
+  int height_ = 0;
+  int words_per_row_ = 0;
+  std::vector<std::uint64_t> words_;
 };
 
 // The selector keeps one occupancy mask per level across frames; only the touched pixels are reset.
