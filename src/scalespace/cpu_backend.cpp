@@ -155,6 +155,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::array<std::vector<float>, 2> fed;
     std::array<std::vector<float>, 2> derivatives;
     std::vector<std::uint32_t> maxima;
+    std::vector<std::int32_t> bins;
   };
 
   // Allocates the buffers and kernels of a plan geometry; a no-op while the geometry stays the same.
@@ -229,29 +230,23 @@ class CpuBackend final : public ScaleSpaceBackend {
   float contrast_factor(const cv::Mat1f& image, float percentile, int bins) {
     if (image.rows < 3 || image.cols < 3) return stages::kFlatImageContrast;
     filter(image, unit_gaussian_, smoothed_input_);
-    const int n = image.cols;
-    for_each_band(image.rows, n, [&](int y0, int y1, const cpu::Scratch& s) {
-      cpu::magnitude_rows(plane(smoothed_input_), scharr_x_.view(), scharr_y_.view(), y0, y1, s, plane(magnitude_));
-    });
     // The interior pixels only, as in the reference; max and counts are exact in any order.
-    const auto interior = tbb::blocked_range<int>(1, image.rows - 1, std::max(1, kPixelsPerTask / n));
+    const auto interior = tbb::blocked_range<int>(1, image.rows - 1, std::max(1, kPixelsPerTask / image.cols));
     const float max_magnitude = tbb::parallel_reduce(
         interior, 0.0f,
         [&](const tbb::blocked_range<int>& band, float m) {
-          for (int y = band.begin(); y < band.end(); ++y) {
-            const float* row = magnitude_[y];
-            m = std::max(m, *std::max_element(row + 1, row + n - 1));
-          }
-          return m;
+          return std::max(m, cpu::magnitude_rows(plane(smoothed_input_), scharr_x_.view(), scharr_y_.view(),
+                                                 band.begin(), band.end(), local_scratch(), plane(magnitude_)));
         },
         [](float a, float b) { return std::max(a, b); });
     if (max_magnitude == 0.0f) return stages::kFlatImageContrast;
     const std::vector<long> histogram = tbb::parallel_reduce(
         interior, std::vector<long>(bins, 0),
         [&](const tbb::blocked_range<int>& band, std::vector<long> h) {
-          for (int y = band.begin(); y < band.end(); ++y) {
-            for (int x = 1; x < n - 1; ++x) ++h[stages::magnitude_bin(magnitude_(y, x), max_magnitude, bins)];
-          }
+          std::vector<std::int32_t>& bin_row = scratch_.local().bins;
+          bin_row.resize(image.cols);
+          cpu::histogram_rows(plane(magnitude_), band.begin(), band.end(), max_magnitude, bins, h.data(),
+                              bin_row.data());
           return h;
         },
         [](std::vector<long> a, const std::vector<long>& b) {

@@ -160,12 +160,37 @@ HWY_INLINE void GradientRow(const Plane& src, const SeparableKernel& scharr_x, c
   });
 }
 
-void MagnitudeRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
-                   int y_end, const Scratch& scratch, const Plane& magnitude) {
+float MagnitudeRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
+                    int y_end, const Scratch& scratch, const Plane& magnitude) {
+  const hn::ScalableTag<float> d;
+  auto maximum = hn::Zero(d);
+  const auto n = static_cast<std::size_t>(src.width);
   for (int y = y_begin; y < y_end; ++y) {
-    GradientRow(src, scharr_x, scharr_y, y, scratch, magnitude.row(y), [](auto, auto vx, auto vy) KAZESLAM_LANE_BODY {
+    float* out = magnitude.row(y);
+    GradientRow(src, scharr_x, scharr_y, y, scratch, out, [](auto, auto vx, auto vy) KAZESLAM_LANE_BODY {
       return hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy)));
     });
+    // The maximum over the interior columns 1 .. n-2, as the contrast factor uses.
+    std::size_t x = 1;
+    for (; x + hn::Lanes(d) + 1 <= n; x += hn::Lanes(d)) maximum = hn::Max(maximum, hn::LoadU(d, out + x));
+    for (; x + 1 < n; ++x) maximum = hn::Max(maximum, hn::Set(d, out[x]));
+  }
+  return hn::GetLane(hn::MaxOfLanes(d, maximum));
+}
+
+void HistogramRows(const Plane& magnitude, int y_begin, int y_end, float max_magnitude, int bins, long* histogram,
+                   std::int32_t* bin_row) {
+  const auto n = static_cast<std::size_t>(magnitude.width);
+  if (n < 3) return;
+  // The same float product and truncation as stages::magnitude_bin, lane by lane.
+  const float to_bin = static_cast<float>(bins - 1) / max_magnitude;
+  for (int y = y_begin; y < y_end; ++y) {
+    const float* row = magnitude.row(y) + 1;
+    for_each_block(n - 2, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      const hn::RebindToSigned<decltype(d)> di;
+      hn::StoreU(hn::ConvertTo(di, hn::Mul(hn::LoadU(d, row + x), hn::Set(d, to_bin))), di, bin_row + x);
+    });
+    for (std::size_t x = 0; x < n - 2; ++x) ++histogram[bin_row[x]];
   }
 }
 
@@ -289,6 +314,7 @@ namespace kazeslam::scalespace::cpu {
 
 HWY_EXPORT(FilterRows);
 HWY_EXPORT(MagnitudeRows);
+HWY_EXPORT(HistogramRows);
 HWY_EXPORT(HessianRows);
 HWY_EXPORT(ConductanceRows);
 HWY_EXPORT(FedRows);
@@ -299,9 +325,13 @@ void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, i
                  const Plane& dst) {
   HWY_DYNAMIC_DISPATCH(FilterRows)(src, kernel, y_begin, y_end, scratch, dst);
 }
-void magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
-                    int y_end, const Scratch& scratch, const Plane& magnitude) {
-  HWY_DYNAMIC_DISPATCH(MagnitudeRows)(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude);
+float magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
+                     int y_end, const Scratch& scratch, const Plane& magnitude) {
+  return HWY_DYNAMIC_DISPATCH(MagnitudeRows)(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude);
+}
+void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_magnitude, int bins, long* histogram,
+                    std::int32_t* bin_row) {
+  HWY_DYNAMIC_DISPATCH(HistogramRows)(magnitude, y_begin, y_end, max_magnitude, bins, histogram, bin_row);
 }
 void hessian_rows(const Plane& smoothed, const SeparableKernel& dx, const SeparableKernel& dy, int radius,
                   float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& lx, const Plane& ly,

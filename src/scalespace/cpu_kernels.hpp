@@ -49,9 +49,15 @@ struct Scratch {
 void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
                  const Plane& dst);
 
-// magnitude = |(scharr_x * src, scharr_y * src)|.
-void magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
-                    int y_end, const Scratch& scratch, const Plane& magnitude);
+// magnitude = |(scharr_x * src, scharr_y * src)|; returns the largest value in columns 1 .. width-2 of the
+// rows (the interior the contrast factor uses).
+float magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
+                     int y_end, const Scratch& scratch, const Plane& magnitude);
+
+// Adds columns 1 .. width-2 of the rows to the histogram, bin = int(m * (bins-1) / max_magnitude) as
+// stages::magnitude_bin. bin_row: width scratch integers.
+void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_magnitude, int bins, long* histogram,
+                    std::int32_t* bin_row);
 
 // det = (Dx(Lx) Dy(Ly) - Dy(Lx)^2) * scale with Lx = Dx(smoothed), Ly = Dy(smoothed), for rows
 // [y_begin, y_end). lx and ly are band buffers for the first derivatives of rows
