@@ -1,0 +1,19 @@
+# The kazeslam program end to end: output formats and error messages.
+set(kazeslam_cli $<TARGET_FILE:kazeslam>)
+set(graf1 ${KAZESLAM_OPENCV_SAMPLES_DIR}/graf1.png)
+
+add_test(NAME cli.detect.json COMMAND ${kazeslam_cli} detect ${graf1} --width 320 --height 240 --repeat 2 --json)
+set_tests_properties(cli.detect.json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"keypoints\":[1-9][0-9]*,\"median_ms\":[0-9.e-]+.*\"backend\":\"cpu\",\"threads\":[0-9]+.*\"width\":320,\"height\":240")
+
+add_test(NAME cli.detect.outputs COMMAND ${CMAKE_COMMAND}
+  -DKAZESLAM=$<TARGET_FILE:kazeslam> -DIMAGE=${graf1} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/detect_outputs
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_detect_outputs.cmake)
+
+add_test(NAME cli.detect.missing_image COMMAND ${kazeslam_cli} detect /nonexistent/image.png)
+set_tests_properties(cli.detect.missing_image PROPERTIES
+  PASS_REGULAR_EXPRESSION "kazeslam: error: image not found: /nonexistent/image.png")
+
+add_test(NAME cli.detect.bad_threshold COMMAND ${kazeslam_cli} detect ${graf1} --threshold nan)
+set_tests_properties(cli.detect.bad_threshold PROPERTIES
+  PASS_REGULAR_EXPRESSION "invalid detector option threshold = nan")
