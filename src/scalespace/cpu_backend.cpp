@@ -10,6 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
@@ -61,6 +62,14 @@ OwnedKernel gaussian(int size, float sigma) {
   return {OwnedTaps(k), OwnedTaps(k), Border::Replicate};
 }
 
+// Milliseconds that f() takes.
+template <class F>
+double timed(const F& f) {
+  Stopwatch clock;
+  f();
+  return clock.lap_ms();
+}
+
 // Bands of at least this many pixels: smaller tasks cost more in scheduling than they save.
 constexpr int kPixelsPerTask = 16384;
 
@@ -91,17 +100,24 @@ class CpuBackend final : public ScaleSpaceBackend {
 
     filter(image, base_gaussian_, levels_[0].smoothed);
     times.smoothing += clock.lap_ms();
-    hessian(plan, 0);
-    times.hessian += clock.lap_ms();
 
-    contrast_ = contrast_factor(image, o.contrast_percentile, o.contrast_bins);
-    times.contrast += clock.lap_ms();
+    // Each level's response needs only its smoothed image, so it runs beside the rest of the level's work
+    // (while that image is in cache); on the small levels, whose passes are too short to split into
+    // bands, this is the only parallelism there is. Stage times are then the time of each stage's own
+    // branch and overlap.
+    tbb::parallel_invoke([&] { times.hessian += timed([&] { hessian(plan, 0); }); },
+                         [&] {
+                           times.contrast += timed([&] {
+                             contrast_ = contrast_factor(image, o.contrast_percentile, o.contrast_bins);
+                           });
+                         });
 
     float k = contrast_;
     for (std::size_t i = 1; i < plan.level_count(); ++i) {
       const LevelGeometry& g = plan.levels[i];
       LevelImages& level = levels_[i];
       cv::Mat1f start = levels_[i - 1].evolved;
+      clock.lap_ms();
       if (plan.starts_octave(i)) {
         start = start_(cv::Rect(0, 0, g.width, g.height));
         area_halve(levels_[i - 1].evolved, start);
@@ -110,20 +126,20 @@ class CpuBackend final : public ScaleSpaceBackend {
       filter(start, unit_gaussian_, level.smoothed);
       times.smoothing += clock.lap_ms();
 
-      // The response needs only the smoothed image, which is still in cache.
-      hessian(plan, i);
-      times.hessian += clock.lap_ms();
-
-      const cpu::Plane across = padded_plane(conductance_across_, g);
-      const cpu::Plane down = padded_plane(conductance_down_, g);
-      for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
-        cpu::conductance_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k, o.diffusivity, y0, y1,
-                              s, across, down);
-      });
-      times.conductivity += clock.lap_ms();
-
-      diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved);
-      times.diffusion += clock.lap_ms();
+      tbb::parallel_invoke([&] { times.hessian += timed([&] { hessian(plan, i); }); },
+                           [&] {
+                             const cpu::Plane across = padded_plane(conductance_across_, g);
+                             const cpu::Plane down = padded_plane(conductance_down_, g);
+                             times.conductivity += timed([&] {
+                               for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
+                                 cpu::conductance_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k,
+                                                       o.diffusivity, y0, y1, s, across, down);
+                               });
+                             });
+                             times.diffusion += timed([&] {
+                               diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved);
+                             });
+                           });
     }
   }
 
