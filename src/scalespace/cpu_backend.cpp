@@ -96,10 +96,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) override {
     prepare(plan);
     const DetectorOptions& o = plan.options;
-    Stopwatch clock;
-
-    filter(image, base_gaussian_, levels_[0].smoothed);
-    times.smoothing += clock.lap_ms();
+    times.smoothing += timed([&] { filter(image, base_gaussian_, levels_[0].smoothed); });
 
     // Each level's response needs only its smoothed image, so it runs beside the rest of the level's work
     // (while that image is in cache); on the small levels, whose passes are too short to split into
@@ -117,19 +114,19 @@ class CpuBackend final : public ScaleSpaceBackend {
       const LevelGeometry& g = plan.levels[i];
       LevelImages& level = levels_[i];
       cv::Mat1f start = levels_[i - 1].evolved;
-      clock.lap_ms();
-      if (plan.starts_octave(i)) {
-        start = start_(cv::Rect(0, 0, g.width, g.height));
-        area_halve(levels_[i - 1].evolved, start);
-        k *= 0.75f;
-      }
-      filter(start, unit_gaussian_, level.smoothed);
-      times.smoothing += clock.lap_ms();
+      times.smoothing += timed([&] {
+        if (plan.starts_octave(i)) {
+          start = start_(cv::Rect(0, 0, g.width, g.height));
+          area_halve(levels_[i - 1].evolved, start);
+          k *= 0.75f;
+        }
+        filter(start, unit_gaussian_, level.smoothed);
+      });
 
+      const cpu::Plane across = padded_plane(conductance_across_, g);
+      const cpu::Plane down = padded_plane(conductance_down_, g);
       tbb::parallel_invoke([&] { times.hessian += timed([&] { hessian(plan, i); }); },
                            [&] {
-                             const cpu::Plane across = padded_plane(conductance_across_, g);
-                             const cpu::Plane down = padded_plane(conductance_down_, g);
                              times.conductivity += timed([&] {
                                for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
                                  cpu::conductance_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k,
@@ -146,10 +143,10 @@ class CpuBackend final : public ScaleSpaceBackend {
   // The candidates were found in compute(), band by band while each band's response was in cache.
   void find_candidates(const ScaleSpacePlan& plan, std::vector<std::vector<Candidate>>& per_level,
                        StageTimes& times) const override {
-    Stopwatch clock;
-    per_level.resize(plan.level_count());
-    for (std::size_t i = 0; i < plan.level_count(); ++i) per_level[i] = candidates_[i];
-    times.candidates += clock.lap_ms();
+    times.candidates += timed([&] {
+      per_level.resize(plan.level_count());
+      for (std::size_t i = 0; i < plan.level_count(); ++i) per_level[i] = candidates_[i];
+    });
   }
 
   const LevelImages& level(std::size_t index) const override { return levels_.at(index); }
@@ -166,7 +163,6 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<float> padded;
     std::array<std::vector<float>, 4> rows;
     std::vector<const float*> row_pointers;
-    std::vector<float> area_weights;
     std::vector<float> area_row;
     std::array<std::vector<float>, 2> fed;
     std::array<std::vector<float>, 2> derivatives;
