@@ -21,6 +21,8 @@ inline int border_index(int i, int n, Border border) {
   if (i >= 0 && i < n) return i;
   if (n == 1) return 0;
   if (border == Border::Replicate) return i < 0 ? 0 : n - 1;
+  // One reflection covers every kernel narrower than the image; only tiny images need the general case.
+  if (i > -n && i < 2 * n - 1) return i < 0 ? -i : 2 * n - 2 - i;
   const int period = 2 * n - 2;
   i %= period;
   if (i < 0) i += period;
