@@ -1,2 +1,3 @@
 add_subdirectory(scalespace)
 add_subdirectory(eval)
+add_subdirectory(io)

@@ -14,5 +14,6 @@ endfunction()
 
 add_subdirectory(scalespace)
 add_subdirectory(eval)
+add_subdirectory(io)
 add_subdirectory(install)
 add_subdirectory(cli)

@@ -4,6 +4,7 @@ add_executable(kazeslam
   detect_command.cpp
   repeatability_command.cpp
   eval_command.cpp
+  sequence_command.cpp
   trajectory_plot.cpp
   options_cli.cpp
   timing.cpp)
@@ -11,3 +12,4 @@ target_link_libraries(kazeslam PRIVATE kazeslam::scalespace kazeslam::eval CLI11
                       opencv_imgproc kazeslam_warnings)
 install(TARGETS kazeslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(kazeslam PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
+target_link_libraries(kazeslam PRIVATE kazeslam::io)

@@ -9,5 +9,6 @@ namespace kazeslam::cli {
 void add_detect_command(CLI::App& app);
 void add_repeatability_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_sequence_command(CLI::App& app);
 
 }  // namespace kazeslam::cli

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   kazeslam::cli::add_detect_command(app);
   kazeslam::cli::add_repeatability_command(app);
   kazeslam::cli::add_eval_command(app);
+  kazeslam::cli::add_sequence_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,185 @@
+#include "kazeslam/io/calibration.hpp"
+
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <locale>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "io/calibration_checks.hpp"
+#include "io/text_lines.hpp"
+
+namespace kazeslam::io {
+
+namespace {
+
+constexpr std::array<std::string_view, 3> kPresetNames = {"fr1", "fr2", "fr3"};
+
+// reference.md section 3: the TUM RGB-D colour cameras; freiburg3 images are distributed undistorted.
+// Fields in declaration order: fx, fy, cx, cy; k1, k2, p1, p2, k3; width, height; fps.
+constexpr std::array<Calibration, 3> kPresets = {{
+    {517.306408, 516.469215, 318.643040, 255.313989,  //
+     0.262383, -0.953104, -0.005358, 0.002628, 1.163314, 640, 480, 30.0},
+    {520.908620, 521.007327, 325.141442, 249.701764,  //
+     0.231222, -0.784899, -0.003257, -0.000105, 0.917205, 640, 480, 30.0},
+    {535.4, 539.2, 320.1, 247.6, 0.0, 0.0, 0.0, 0.0, 0.0, 640, 480, 30.0},
+}};
+
+constexpr std::string_view kKeyPrefix = "Camera.";
+
+std::string key_of(std::string_view field) { return std::string(kKeyPrefix).append(field); }
+
+class YamlReader {
+ public:
+  explicit YamlReader(const std::filesystem::path& path) : path_(path) {
+    if (!std::filesystem::is_regular_file(path)) {
+      throw std::runtime_error("calibration file not found: " + path.string());
+    }
+    try {
+      storage_.open(path.string(), cv::FileStorage::READ);
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error("cannot parse calibration file " + path.string() + ": " +
+                               std::string(detail::trim(e.what())));
+    }
+    if (!storage_.isOpened()) throw std::runtime_error("cannot open calibration file " + path.string());
+  }
+
+  double real(std::string_view field, std::optional<double> fallback = std::nullopt) const {
+    const cv::FileNode node = storage_[key_of(field)];
+    if (node.empty()) {
+      if (fallback) return *fallback;
+      throw error(field, "missing key");
+    }
+    if (!node.isReal() && !node.isInt()) throw error(field, "not a number");
+    return node.real();
+  }
+
+  int integer(std::string_view field) const {
+    const double value = real(field);
+    // NaN fails every comparison, so it lands here too.
+    if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max())) {
+      throw error(field, "not an integer (got " + detail::format_number(value) + ")");
+    }
+    return static_cast<int>(value);
+  }
+
+  std::runtime_error error(std::string_view field, const std::string& problem) const {
+    return std::runtime_error(path_.string() + ": " + key_of(field) + ": " + problem);
+  }
+
+ private:
+  std::filesystem::path path_;
+  cv::FileStorage storage_;
+};
+
+// Reals keep a decimal point so that the file reads as ORB-SLAM's own, where every parameter is a float.
+std::string format_real(double value) {
+  std::string text = detail::format_number(value);
+  if (text.find_first_of(".e") == std::string::npos) text += ".0";
+  return text;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::optional<CalibrationProblem> find_calibration_problem(const Calibration& c) {
+  struct Check {
+    std::string_view field;
+    double value;
+    bool must_be_positive;
+  };
+  const std::array<Check, 12> checks = {{{"fx", c.fx, true},
+                                          {"fy", c.fy, true},
+                                          {"cx", c.cx, false},
+                                          {"cy", c.cy, false},
+                                          {"k1", c.k1, false},
+                                          {"k2", c.k2, false},
+                                          {"p1", c.p1, false},
+                                          {"p2", c.p2, false},
+                                          {"k3", c.k3, false},
+                                          {"width", static_cast<double>(c.width), true},
+                                          {"height", static_cast<double>(c.height), true},
+                                          {"fps", c.fps, true}}};
+  for (const Check& check : checks) {
+    if (!std::isfinite(check.value)) return CalibrationProblem{check.field, "is not finite"};
+    if (check.must_be_positive && !(check.value > 0.0)) {
+      return CalibrationProblem{check.field, "must be positive (got " + format_number(check.value) + ")"};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace detail
+
+cv::Matx33d Calibration::camera_matrix() const { return {fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0}; }
+
+cv::Vec<double, 5> Calibration::distortion() const { return {k1, k2, p1, p2, k3}; }
+
+void validate(const Calibration& calibration, std::string_view context) {
+  if (const auto problem = detail::find_calibration_problem(calibration)) {
+    throw std::invalid_argument(std::string(context) + ": " + std::string(problem->field) + " " + problem->reason);
+  }
+}
+
+Calibration calibration_preset(std::string_view name) {
+  for (std::size_t i = 0; i < kPresetNames.size(); ++i) {
+    if (name == kPresetNames[i]) return kPresets[i];
+  }
+  std::string known;
+  for (std::string_view preset : kPresetNames) known.append(known.empty() ? "" : ", ").append(preset);
+  throw std::invalid_argument("unknown calibration preset '" + std::string(name) + "' (known: " + known + ")");
+}
+
+std::span<const std::string_view> calibration_preset_names() { return kPresetNames; }
+
+Calibration read_calibration_yaml(const std::filesystem::path& path) {
+  const YamlReader yaml(path);
+  Calibration c;
+  c.fx = yaml.real("fx");
+  c.fy = yaml.real("fy");
+  c.cx = yaml.real("cx");
+  c.cy = yaml.real("cy");
+  c.k1 = yaml.real("k1");
+  c.k2 = yaml.real("k2");
+  c.p1 = yaml.real("p1");
+  c.p2 = yaml.real("p2");
+  c.k3 = yaml.real("k3", 0.0);
+  c.width = yaml.integer("width");
+  c.height = yaml.integer("height");
+  c.fps = yaml.real("fps");
+  if (const auto problem = detail::find_calibration_problem(c)) throw yaml.error(problem->field, problem->reason);
+  return c;
+}
+
+void write_calibration_yaml(const std::filesystem::path& path, const Calibration& c) {
+  validate(c, "calibration for " + path.string());
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write calibration file " + path.string());
+  out.imbue(std::locale::classic());
+  // cv::FileStorage refuses to write keys with a '.', so the file is written as text in ORB-SLAM's layout.
+  out << "%YAML:1.0\n\n# Pinhole camera, distortion in OpenCV's order (k1, k2, p1, p2, k3)\n";
+  const std::pair<std::string_view, double> reals[] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
+                                                       {"k1", c.k1}, {"k2", c.k2}, {"p1", c.p1}, {"p2", c.p2},
+                                                       {"k3", c.k3}};
+  for (const auto& [field, value] : reals) out << key_of(field) << ": " << format_real(value) << '\n';
+  out << key_of("width") << ": " << c.width << '\n'
+      << key_of("height") << ": " << c.height << '\n'
+      << key_of("fps") << ": " << format_real(c.fps) << '\n';
+  out.flush();
+  if (!out) throw std::runtime_error("error while writing calibration file " + path.string());
+}
+
+Calibration load_calibration(std::string_view preset_or_yaml_path) {
+  for (std::string_view preset : kPresetNames) {
+    if (preset_or_yaml_path == preset) return calibration_preset(preset);
+  }
+  return read_calibration_yaml(std::filesystem::path(preset_or_yaml_path));
+}
+
+}  // namespace kazeslam::io
