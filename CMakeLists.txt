@@ -25,6 +25,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 include(cmake/Warnings.cmake)
 include(GNUInstallDirs)
+include(cmake/Modules.cmake)
 
 add_subdirectory(src)
 add_subdirectory(tools)
