@@ -14,6 +14,7 @@ endfunction()
 
 add_subdirectory(scalespace)
 add_subdirectory(eval)
+add_subdirectory(render)
 add_subdirectory(io)
 add_subdirectory(install)
 add_subdirectory(cli)

@@ -5,6 +5,7 @@ add_executable(kazeslam
   repeatability_command.cpp
   eval_command.cpp
   sequence_command.cpp
+  render_command.cpp
   trajectory_plot.cpp
   options_cli.cpp
   timing.cpp)
@@ -12,4 +13,5 @@ target_link_libraries(kazeslam PRIVATE kazeslam::scalespace kazeslam::eval CLI11
                       opencv_imgproc kazeslam_warnings)
 install(TARGETS kazeslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(kazeslam PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
+target_link_libraries(kazeslam PRIVATE kazeslam::render)
 target_link_libraries(kazeslam PRIVATE kazeslam::io)

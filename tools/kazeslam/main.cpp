@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   kazeslam::cli::add_repeatability_command(app);
   kazeslam::cli::add_eval_command(app);
   kazeslam::cli::add_sequence_command(app);
+  kazeslam::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
