@@ -1,13 +1,19 @@
-// Detector throughput: kazeslam's reference and cpu backends against OpenCV's AKAZE, FAST and ORB on the
-// same image, at four sizes, in one binary so that ratios come from one run. Each kazeslam benchmark also
-// reports its per-stage times (median-free means over the iterations) as counters, in milliseconds.
+// Detector throughput: kazeslam's reference, cpu and opencl backends against OpenCV's AKAZE (on the CPU
+// and through OpenCL), FAST and ORB on the same image, at four sizes, in one binary so that ratios come
+// from one run. Each kazeslam benchmark also reports its per-stage times (median-free means over the
+// iterations) as counters, in milliseconds; for opencl they are the device's kernel times from profiling
+// events. OpenCV's OpenCL path uses a CPU device such as PoCL's only when OPENCV_OPENCL_DEVICE=:CPU: is
+// set before the program starts; otherwise its cv::UMat runs on the CPU path, which the label says.
 //   bench_detect --benchmark_out=bench.json --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
+#include <opencv2/core/ocl.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -42,15 +48,24 @@ const cv::Mat& image_of_size(int width, int height) {
   return image;
 }
 
-void set_size_label(benchmark::State& state, const cv::Mat& image, std::size_t keypoints) {
+// The label: the image size, then `device` where the benchmark says what it ran on.
+void set_size_label(benchmark::State& state, const cv::Mat& image, std::size_t keypoints,
+                    const std::string& device = "") {
   state.counters["keypoints"] = static_cast<double>(keypoints);
   state.counters["pixels"] = static_cast<double>(image.total());
-  state.SetLabel(std::to_string(image.cols) + "x" + std::to_string(image.rows));
+  state.SetLabel(std::to_string(image.cols) + "x" + std::to_string(image.rows) + (device.empty() ? "" : " ") + device);
 }
 
 void BM_Kazeslam(benchmark::State& state, BackendKind backend, int threads) {
   const cv::Mat& image = image_of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  kazeslam::scalespace::Detector detector({}, backend, threads);
+  std::optional<kazeslam::scalespace::Detector> started;
+  try {
+    started.emplace(kazeslam::scalespace::DetectorOptions{}, backend, threads);
+  } catch (const std::runtime_error& e) {  // no OpenCL platform or device
+    state.SkipWithError(e.what());
+    return;
+  }
+  kazeslam::scalespace::Detector& detector = *started;
   std::size_t keypoints = detector.detect(image).size();
   kazeslam::scalespace::StageTimes sum;
   for (auto _ : state) {
@@ -72,7 +87,7 @@ void BM_Kazeslam(benchmark::State& state, BackendKind backend, int threads) {
   state.counters["hessian_ms"] = sum.hessian / n;
   state.counters["candidates_ms"] = sum.candidates / n;
   state.counters["selection_ms"] = sum.selection / n;
-  set_size_label(state, image, keypoints);
+  set_size_label(state, image, keypoints, backend == BackendKind::OpenCL ? detector.backend_description() : "");
 }
 
 // OpenCV runs its parallel loops on its own pool; setNumThreads bounds it for the benchmark's duration.
@@ -90,6 +105,23 @@ void BM_OpenCv(benchmark::State& state, const cv::Ptr<cv::Feature2D>& detector, 
   set_size_label(state, image, keypoints.size());
 }
 
+// OpenCV's AKAZE on a cv::UMat with OpenCL enabled: its OpenCL kernels where OpenCV found a device.
+void BM_OpenCvOpenCl(benchmark::State& state) {
+  const cv::Mat& image = image_of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  cv::ocl::setUseOpenCL(true);
+  const std::string device = cv::ocl::useOpenCL() ? "OpenCL device " + cv::ocl::Device::getDefault().name()
+                                                  : std::string("no OpenCL device: the CPU path");
+  const cv::UMat input = image.getUMat(cv::ACCESS_READ);
+  const cv::Ptr<cv::Feature2D> detector = cv::AKAZE::create();
+  std::vector<cv::KeyPoint> keypoints;
+  detector->detect(input, keypoints);
+  for (auto _ : state) {
+    detector->detect(input, keypoints);
+    benchmark::DoNotOptimize(keypoints.data());
+  }
+  set_size_label(state, image, keypoints.size(), device);
+}
+
 void register_all() {
   const auto add = [](const std::string& name, auto function) {
     auto* b = benchmark::RegisterBenchmark(name.c_str(), function);
@@ -103,6 +135,9 @@ void register_all() {
     add("cpu" + suffix, [threads](benchmark::State& s) { BM_Kazeslam(s, BackendKind::Cpu, threads); });
     add("opencv_akaze" + suffix, [threads](benchmark::State& s) { BM_OpenCv(s, cv::AKAZE::create(), threads); });
   }
+  // The device (PoCL: all cores) runs the scale space; the keypoint selection uses every core as well.
+  add("opencl", [](benchmark::State& s) { BM_Kazeslam(s, BackendKind::OpenCL, 0); });
+  add("opencv_akaze_opencl", BM_OpenCvOpenCl);
   add("opencv_fast", [](benchmark::State& s) { BM_OpenCv(s, cv::FastFeatureDetector::create(), 1); });
   add("opencv_orb", [](benchmark::State& s) { BM_OpenCv(s, cv::ORB::create(), 1); });
 }

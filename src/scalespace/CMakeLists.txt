@@ -1,3 +1,21 @@
+find_package(OpenCL REQUIRED)
+
+# The OpenCL kernels are compiled into the library as string literals (kernels/embed_kernels.cmake),
+# concatenated in this order: common.cl defines what the others use.
+set(kazeslam_kernel_names common.cl filters.cl contrast.cl diffusion.cl hessian.cl extrema.cl)
+list(TRANSFORM kazeslam_kernel_names PREPEND ${PROJECT_SOURCE_DIR}/kernels/ OUTPUT_VARIABLE kazeslam_kernel_files)
+string(JOIN "," kazeslam_kernel_list ${kazeslam_kernel_files})
+set(kazeslam_kernel_cpp ${CMAKE_CURRENT_BINARY_DIR}/opencl_kernel_sources.cpp)
+add_custom_command(OUTPUT ${kazeslam_kernel_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${kazeslam_kernel_cpp} -DSOURCES=${kazeslam_kernel_list}
+          -P ${PROJECT_SOURCE_DIR}/kernels/embed_kernels.cmake
+  DEPENDS ${kazeslam_kernel_files} ${PROJECT_SOURCE_DIR}/kernels/embed_kernels.cmake
+  COMMENT "Embedding the OpenCL kernels"
+  VERBATIM)
+# One literal per kernel file, longer than the 4095 characters ISO C++ promises to support.
+set_source_files_properties(${kazeslam_kernel_cpp} PROPERTIES COMPILE_OPTIONS
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-overlength-strings>)
+
 add_library(kazeslam_scalespace
   options.cpp
   plan.cpp
@@ -5,6 +23,9 @@ add_library(kazeslam_scalespace
   reference_backend.cpp
   cpu_kernels.cpp
   cpu_backend.cpp
+  opencl_context.cpp
+  opencl_backend.cpp
+  ${kazeslam_kernel_cpp}
   extrema.cpp
   detector.cpp
   feature2d.cpp)
@@ -15,6 +36,6 @@ target_include_directories(kazeslam_scalespace
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(kazeslam_scalespace
   PUBLIC opencv_core opencv_features2d TBB::tbb
-  PRIVATE opencv_imgproc hwy::hwy $<BUILD_INTERFACE:kazeslam_warnings>)
+  PRIVATE opencv_imgproc hwy::hwy OpenCL::OpenCL $<BUILD_INTERFACE:kazeslam_warnings>)
 install(TARGETS kazeslam_scalespace EXPORT kazeslamTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -18,20 +18,26 @@ std::string_view to_string(BackendKind kind) {
   switch (kind) {
     case BackendKind::Reference: return "reference";
     case BackendKind::Cpu: return "cpu";
+    case BackendKind::OpenCL: return "opencl";
+    case BackendKind::Auto: return "auto";
   }
   return "unknown";
 }
 
 BackendKind parse_backend(std::string_view name) {
-  if (name == "reference") return BackendKind::Reference;
-  if (name == "cpu") return BackendKind::Cpu;
-  throw std::invalid_argument("unknown backend '" + std::string(name) + "' (expected reference or cpu)");
+  for (BackendKind kind : {BackendKind::Reference, BackendKind::Cpu, BackendKind::OpenCL, BackendKind::Auto}) {
+    if (name == to_string(kind)) return kind;
+  }
+  throw std::invalid_argument("unknown backend '" + std::string(name) +
+                              "' (expected reference, cpu, opencl or auto)");
 }
 
-std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind) {
+std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind, const OpenClOptions& opencl) {
   switch (kind) {
     case BackendKind::Reference: return make_reference_backend();
     case BackendKind::Cpu: return make_cpu_backend();
+    case BackendKind::OpenCL: return make_opencl_backend(opencl);
+    case BackendKind::Auto: return choose_auto_backend(opencl).backend;
   }
   throw std::invalid_argument("unknown backend kind");
 }
@@ -63,10 +69,18 @@ void to_unit_float(const cv::Mat& image, cv::Mat1f& out) {
   }
 }
 
-Detector::Detector(DetectorOptions options, BackendKind backend, int threads)
-    : options_(options), threads_(threads), backend_(make_backend(backend)) {
+Detector::Detector(DetectorOptions options, BackendKind backend, int threads, const OpenClOptions& opencl)
+    : options_(options), threads_(threads) {
   options_.validate();
   if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " (expected >= 0)");
+  if (backend == BackendKind::Auto) {
+    BackendChoice choice = choose_auto_backend(opencl);
+    backend_ = std::move(choice.backend);
+    backend_description_ = std::move(choice.description);
+  } else {
+    backend_ = make_backend(backend, opencl);
+    backend_description_ = backend_->description();
+  }
   arena_ = std::make_unique<tbb::task_arena>(threads == 0 ? tbb::info::default_concurrency() : threads);
 }
 

@@ -45,7 +45,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     const LevelGeometry& g = plan.levels[i];
     if (kept_[i].height() != g.height || kept_[i].width() != g.width) kept_[i] = OccupancyMask(g.width, g.height);
   }
-  const auto response = [&](std::size_t level, Pixel p) { return backend.level(level).response(p.y, p.x); };
+  const auto response = [&](std::size_t level, Pixel p) { return backend.response(level)(p.y, p.x); };
 
   // Same level: a candidate replaces the first kept neighbour it beats, and is dropped otherwise.
   // Levels are independent here.
@@ -90,7 +90,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     Keypoints& keypoints = per_level_[i];
     keypoints.clear();
     const LevelGeometry& g = plan.levels[i];
-    const cv::Mat1f& det = backend.level(i).response;
+    const cv::Mat1f& det = backend.response(i);
     for (const Candidate& c : candidates[i]) {
       if (!is_kept(i, c)) continue;
       float dx = 0.0f;

@@ -1,8 +1,11 @@
+find_package(OpenCL REQUIRED)
+
 kazeslam_add_test_binary(scalespace_tests
   SOURCES
     test_plan.cpp
     test_stages.cpp
     test_cpu_backend.cpp
+    test_opencl_backend.cpp
     test_bad_input.cpp
     test_opencv_parity.cpp
-  LIBRARIES kazeslam::scalespace opencv_imgcodecs opencv_imgproc)
+  LIBRARIES kazeslam::scalespace OpenCL::OpenCL opencv_imgcodecs opencv_imgproc)

@@ -2,54 +2,18 @@
 // independence of the thread count.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include "kazeslam/scalespace/detector.hpp"
-#include "support/keypoint_matching.hpp"
+#include "support/backend_agreement.hpp"
 #include "support/test_data.hpp"
 #include "support/test_images.hpp"
 
 namespace kazeslam::scalespace {
 namespace {
 
-// Tolerances. Both backends compute in float32 but associate the sums differently (the cpu backend
-// filters vertically first and uses fused multiply-adds), which changes results by a few ulp per
-// operation. The FED scheme is a contraction (maximum principle, tau <= 0.25), so rounding differences
-// do not grow over its 166 steps: the evolved images, in [0, 1], agree to about 1e-6 and we allow 2e-5.
-// The response is a product of second derivatives, so its error is relative to the largest response
-// of the level; we allow 1e-4 of it. Keypoints: the criteria of the issue.
-constexpr double kEvolvedTolerance = 2e-5;
-constexpr double kResponseRelativeTolerance = 1e-4;
-
-cv::Mat graf_640x480() {
-  const cv::Mat grey = test::load_grey(test::opencv_samples_dir() / "graf1.png");
-  if (grey.empty()) return grey;
-  cv::Mat resized;
-  cv::resize(grey, resized, cv::Size(640, 480), 0, 0, cv::INTER_AREA);
-  return resized;
-}
-
-void expect_levels_agree(const Detector& cpu, const Detector& reference) {
-  ASSERT_EQ(cpu.plan()->level_count(), reference.plan()->level_count());
-  EXPECT_NEAR(cpu.backend().contrast_factor(), reference.backend().contrast_factor(),
-              1e-5 * reference.backend().contrast_factor());
-  for (std::size_t i = 0; i < cpu.plan()->level_count(); ++i) {
-    const LevelImages& a = cpu.backend().level(i);
-    const LevelImages& b = reference.backend().level(i);
-    EXPECT_LE(cv::norm(a.smoothed, b.smoothed, cv::NORM_INF), kEvolvedTolerance) << "smoothed, level " << i;
-    EXPECT_LE(cv::norm(a.evolved, b.evolved, cv::NORM_INF), kEvolvedTolerance) << "evolved, level " << i;
-    const double scale = std::max(1e-12, cv::norm(b.response, cv::NORM_INF));
-    EXPECT_LE(cv::norm(a.response, b.response, cv::NORM_INF) / scale, kResponseRelativeTolerance)
-        << "response, level " << i;
-  }
-}
-
-void expect_keypoints_agree(const Keypoints& cpu, const Keypoints& reference) {
-  const double recall = test::fraction_found(test::points_of(reference), test::points_of(cpu), 0.5f, true);
-  EXPECT_GE(recall, 0.99) << "reference " << reference.size() << ", cpu " << cpu.size();
-  EXPECT_LE(test::relative_difference(cpu.size(), reference.size()), 0.01)
-      << "reference " << reference.size() << ", cpu " << cpu.size();
-}
+using test::expect_keypoints_agree;
+using test::expect_levels_agree;
+using test::graf_640x480;
+using test::identical;
 
 TEST(CpuBackend, MatchesReferenceOnGraf) {
   const cv::Mat image = graf_640x480();
@@ -99,16 +63,6 @@ TEST(CpuBackend, OtherOptionsMatchReference) {
   const Keypoints b = reference.detect(image);
   expect_levels_agree(cpu, reference);
   expect_keypoints_agree(a, b);
-}
-
-bool identical(const Keypoints& a, const Keypoints& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].response != b[i].response || a[i].level != b[i].level) {
-      return false;
-    }
-  }
-  return true;
 }
 
 TEST(CpuBackend, ResultsDoNotDependOnTheThreadCount) {

@@ -21,6 +21,7 @@ namespace {
 struct DetectArgs {
   std::string image = std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png";
   std::string backend = "cpu";
+  std::string device;
   int threads = 0;
   int width = 0;
   int height = 0;
@@ -64,7 +65,10 @@ void run(const DetectArgs& args) {
   if (args.repeat < 1) throw std::invalid_argument("--repeat must be at least 1");
   const cv::Mat grey = load_image(args);
   const scalespace::BackendKind backend = scalespace::parse_backend(args.backend);
-  scalespace::Detector detector(args.detector.finish(), backend, args.threads);
+  scalespace::OpenClOptions opencl;
+  opencl.device = args.device;
+  scalespace::Detector detector(args.detector.finish(), backend, args.threads, opencl);
+  const std::string resolved(scalespace::to_string(detector.backend_kind()));
 
   scalespace::Keypoints keypoints = detector.detect(grey);  // warm-up: plan, buffers, caches
   std::vector<double> ms;
@@ -85,15 +89,17 @@ void run(const DetectArgs& args) {
   if (args.json) {
     std::cout << std::setprecision(6) << "{\"image\":\"" << json_escape(args.image) << "\",\"keypoints\":"
               << keypoints.size() << ",\"median_ms\":" << summary.median << ",\"min_ms\":" << summary.min
-              << ",\"max_ms\":" << summary.max << ",\"repeat\":" << args.repeat << ",\"backend\":\"" << args.backend
+              << ",\"max_ms\":" << summary.max << ",\"repeat\":" << args.repeat << ",\"backend\":\"" << resolved
               << "\",\"threads\":" << threads << ",\"simd\":\"" << scalespace::cpu_simd_target()
+              << "\",\"backend_description\":\"" << json_escape(detector.backend_description())
               << "\",\"width\":" << grey.cols << ",\"height\":" << grey.rows
               << ",\"contrast_factor\":" << detector.backend().contrast_factor()
               << ",\"stages_ms\":" << stage_times_json(median_stages) << "}\n";
     return;
   }
   std::cout << args.image << " (" << grey.cols << "x" << grey.rows << "): " << keypoints.size() << " keypoints\n"
-            << "backend " << args.backend << ", " << threads << " thread(s), SIMD " << scalespace::cpu_simd_target()
+            << "backend " << detector.backend_description() << ", " << threads << " thread(s), SIMD "
+            << scalespace::cpu_simd_target()
             << ": median " << std::fixed << std::setprecision(2) << summary.median << " ms (min " << summary.min
             << ", max " << summary.max << ") over " << args.repeat << " runs\n"
             << "stages (median ms): " << stage_times_text(median_stages) << "\n";
@@ -107,7 +113,11 @@ void add_detect_command(CLI::App& app) {
   auto args = std::make_shared<DetectArgs>();
   CLI::App* cmd = app.add_subcommand("detect", "Detect AKAZE keypoints in an image and time the detection");
   cmd->add_option("image", args->image, "Image file (default: graf1.png from opencv-doc)")->capture_default_str();
-  cmd->add_option("--backend", args->backend, "reference | cpu")->capture_default_str();
+  cmd->add_option("--backend", args->backend, "reference | cpu | opencl | auto (an OpenCL GPU if any, else cpu)")
+      ->capture_default_str();
+  cmd->add_option("--device", args->device,
+                  "OpenCL device: INDEX (as clinfo -l lists them) or part of its name; default "
+                  "$KAZESLAM_OPENCL_DEVICE, else the first GPU, else the first device");
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--width", args->width, "Resize (area) to this width first");
   cmd->add_option("--height", args->height, "Resize (area) to this height first");

@@ -3,7 +3,9 @@
 // refinement are shared by all backends (kazeslam/scalespace/extrema.hpp).
 #pragma once
 
+#include <filesystem>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -41,10 +43,28 @@ struct StageTimes {
   }
 };
 
-enum class BackendKind { Reference, Cpu };
+enum class BackendKind {
+  Reference,  // the scalar stages of stages.hpp, the ground truth
+  Cpu,        // SIMD rows spread over TBB
+  OpenCL,     // the kernels of kernels/*.cl on an OpenCL device
+  Auto,       // opencl on a GPU when there is one, else cpu (Detector::backend_description says which)
+};
 
 std::string_view to_string(BackendKind kind);
-BackendKind parse_backend(std::string_view name);  // "reference" | "cpu"; throws std::invalid_argument
+// "reference" | "cpu" | "opencl" | "auto"; throws std::invalid_argument otherwise.
+BackendKind parse_backend(std::string_view name);
+
+// Where the opencl backend runs.
+struct OpenClOptions {
+  // A device INDEX (platforms in order, then their devices: the order of `clinfo -l`) or a
+  // case-insensitive substring of the device or platform name. Empty: $KAZESLAM_OPENCL_DEVICE, and
+  // without it the first GPU, else the first device.
+  std::string device;
+  // Where compiled kernels are cached (empty: $XDG_CACHE_HOME/kazeslam/opencl, else
+  // ~/.cache/kazeslam/opencl). A stale or corrupt entry is rebuilt.
+  std::filesystem::path program_cache_dir;
+  bool cache_programs = true;
+};
 
 class ScaleSpaceBackend {
  public:
@@ -59,12 +79,21 @@ class ScaleSpaceBackend {
   virtual void find_candidates(const ScaleSpacePlan& plan, std::vector<std::vector<Candidate>>& per_level,
                                StageTimes& times) const = 0;
 
+  // The images of a level; they hold the last computation until the next compute() (the opencl
+  // backend's are views of its mapped device buffers, released by the next compute()).
   virtual const LevelImages& level(std::size_t index) const = 0;
+  // The response of a level: the only image keypoint selection reads. A backend that keeps its images on
+  // a device has it on the host after compute() and fetches the others only when level() asks.
+  virtual const cv::Mat1f& response(std::size_t index) const { return level(index).response; }
   virtual float contrast_factor() const = 0;
+  // What runs the computation, for reports: "cpu", "opencl on DEVICE (PLATFORM, GPU)", ...
+  virtual std::string description() const { return std::string(to_string(kind())); }
 };
 
-// A new backend of that kind. Parallel backends use the TBB arena they are called from.
-std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind);
+// A new backend of that kind (Auto resolved as Detector does). Parallel backends use the TBB arena they
+// are called from. Throws std::runtime_error when OpenCL has no platform or device, the selected device
+// does not exist, or the kernels do not build.
+std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind, const OpenClOptions& opencl = {});
 
 // The SIMD instruction set the cpu backend dispatches to on this CPU ("AVX3", "AVX2", "NEON", ...).
 const char* cpu_simd_target();

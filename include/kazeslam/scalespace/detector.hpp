@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 
 #include <opencv2/core.hpp>
 #include <tbb/task_arena.h>
@@ -17,8 +18,10 @@ namespace kazeslam::scalespace {
 
 class Detector {
  public:
-  // threads: 0 uses every core; the results do not depend on it.
-  explicit Detector(DetectorOptions options = {}, BackendKind backend = BackendKind::Cpu, int threads = 0);
+  // threads: 0 uses every core; the results do not depend on it. `opencl` selects the device of the
+  // opencl backend (and of auto). Throws std::runtime_error when the opencl backend cannot start.
+  explicit Detector(DetectorOptions options = {}, BackendKind backend = BackendKind::Cpu, int threads = 0,
+                    const OpenClOptions& opencl = {});
   ~Detector();
   Detector(Detector&&) noexcept;
   Detector& operator=(Detector&&) noexcept;
@@ -33,12 +36,18 @@ class Detector {
   // The plan and backend state of the last detect() call (no plan before the first).
   const ScaleSpacePlan* plan() const { return plan_ ? &*plan_ : nullptr; }
   const ScaleSpaceBackend& backend() const { return *backend_; }
+  // The backend that runs: never Auto, which resolves to OpenCL or Cpu.
+  BackendKind backend_kind() const { return backend_->kind(); }
+  // What runs and, for auto, why: "cpu", "opencl on DEVICE (PLATFORM, GPU)",
+  // "auto: cpu (no OpenCL GPU: ...)".
+  const std::string& backend_description() const { return backend_description_; }
   const StageTimes& last_times() const { return times_; }
 
  private:
   DetectorOptions options_;
   int threads_;
   std::unique_ptr<ScaleSpaceBackend> backend_;
+  std::string backend_description_;
   std::unique_ptr<tbb::task_arena> arena_;
   std::optional<ScaleSpacePlan> plan_;
   cv::Mat1f input_;

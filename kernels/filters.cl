@@ -1,0 +1,67 @@
+// Separable Gaussian filters (replicate border) and area resampling.
+
+// The vertical pass of a separable filter with the 2 radius + 1 taps `weights`, replicate border.
+// stages::separable_filter runs the horizontal taps first; the order changes only the rounding.
+__kernel void gaussian_columns(__global const float* src, __global float* dst, layout_t g,
+                               __constant float* weights, int radius) {
+  const int x = get_global_id(0) * VECTOR_WIDTH;
+  const int y = get_global_id(1);
+  if (x >= g.x || y >= g.y) return;
+  floatv sum = 0.0f;
+  for (int i = -radius; i <= radius; ++i) {
+    sum += weights[i + radius] * load(src + pixel_offset(g, x, replicate_index(y + i, g.y)));
+  }
+  store(sum, dst + pixel_offset(g, x, y));
+}
+
+// The horizontal pass; the margins of `src` hold its replicated border.
+__kernel void gaussian_rows(__global const float* src, __global float* dst, layout_t g, __constant float* weights,
+                            int radius) {
+  const int x = get_global_id(0) * VECTOR_WIDTH;
+  const int y = get_global_id(1);
+  if (x >= g.x || y >= g.y) return;
+  __global const float* centre = src + pixel_offset(g, x, y);
+  floatv sum = 0.0f;
+  for (int i = -radius; i <= radius; ++i) sum += weights[i + radius] * load(centre + i);
+  store(sum, dst + pixel_offset(g, x, y));
+}
+
+// Area resampling when both sizes halve exactly: the 2x2 mean, summed as stages::area_resize sums its
+// four taps of weight 1/2 x 1/2.
+__kernel void area_halve(__global const float* src, layout_t src_g, __global float* dst, layout_t dst_g) {
+  const int x = get_global_id(0) * VECTOR_WIDTH;
+  const int y = get_global_id(1);
+  if (x >= dst_g.x || y >= dst_g.y) return;
+  __global const float* top = src + pixel_offset(src_g, 2 * x, 2 * y);
+  __global const float* bottom = top + src_g.z;
+  const floatv top_a = load(top), top_b = load(top + VECTOR_WIDTH);
+  const floatv bottom_a = load(bottom), bottom_b = load(bottom + VECTOR_WIDTH);
+  const floatv top_even = (floatv)(top_a.even, top_b.even), top_odd = (floatv)(top_a.odd, top_b.odd);
+  const floatv bottom_even = (floatv)(bottom_a.even, bottom_b.even);
+  const floatv bottom_odd = (floatv)(bottom_a.odd, bottom_b.odd);
+  store(0.25f * top_even + 0.25f * top_odd + 0.25f * bottom_even + 0.25f * bottom_odd, dst + pixel_offset(dst_g, x, y));
+}
+
+// Area resampling between any sizes (stages::area_resize): out(x, y) = sum over the taps ty of row y and
+// tx of column x of (ty.weight * tx.weight) * in(ty.source, tx.source), in that order. `table` holds
+// the taps of stages::area_taps as (source, weight bits); the spans (first, count) of output column x
+// and row y are table[x_spans + x] and table[y_spans + y]. One pixel per work-item: the taps differ
+// from pixel to pixel, and only odd sizes, once per octave, come here.
+__kernel void area_resize(__global const float* src, layout_t src_g, __global float* dst, layout_t dst_g,
+                          __global const int2* table, int x_spans, int y_spans) {
+  const int x = get_global_id(0);
+  const int y = get_global_id(1);
+  if (x >= dst_g.x || y >= dst_g.y) return;
+  const int2 xs = table[x_spans + x];
+  const int2 ys = table[y_spans + y];
+  float sum = 0.0f;
+  for (int j = ys.x; j < ys.x + ys.y; ++j) {
+    const int2 ty = table[j];
+    __global const float* row = src + pixel_offset(src_g, 0, ty.x);
+    for (int i = xs.x; i < xs.x + xs.y; ++i) {
+      const int2 tx = table[i];
+      sum += as_float(ty.y) * as_float(tx.y) * row[tx.x];
+    }
+  }
+  dst[pixel_offset(dst_g, x, y)] = sum;
+}
