@@ -2,3 +2,6 @@ add_executable(bench_detect bench_detect.cpp)
 target_compile_definitions(bench_detect PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
 target_link_libraries(bench_detect PRIVATE kazeslam::scalespace benchmark::benchmark opencv_features2d
                       opencv_imgcodecs opencv_imgproc kazeslam_test_warnings)
+
+add_executable(bench_filter bench_filter.cpp)
+target_link_libraries(bench_filter PRIVATE kazeslam::slam benchmark::benchmark kazeslam_test_warnings)

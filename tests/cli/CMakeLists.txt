@@ -17,3 +17,19 @@ set_tests_properties(cli.detect.missing_image PROPERTIES
 add_test(NAME cli.detect.bad_threshold COMMAND ${kazeslam_cli} detect ${graf1} --threshold nan)
 set_tests_properties(cli.detect.bad_threshold PROPERTIES
   PASS_REGULAR_EXPRESSION "invalid detector option threshold = nan")
+
+# kazeslam run on the 37 real TUM frames, where the shared data is; FAST keeps it quick.
+set(tum_first37 ${KAZESLAM_SHARED_DIR}/data/tum/rgbd_dataset_freiburg1_xyz_first37)
+if(EXISTS ${tum_first37})
+  add_test(NAME cli.run.tum_first37 COMMAND ${kazeslam_cli} run --sequence ${tum_first37} --detector fast --json)
+  set_tests_properties(cli.run.tum_first37 PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"frames\":37,\"tracked_frames\":3[0-9],.*\"lost_frames\":0,.*\"ate_se3_rmse\":[0-9.e-]+,\"ate_sim3_rmse\":0\\.0[0-4]")
+endif()
+
+add_test(NAME cli.run.missing_sequence COMMAND ${kazeslam_cli} run --sequence /nonexistent/sequence)
+set_tests_properties(cli.run.missing_sequence PROPERTIES
+  PASS_REGULAR_EXPRESSION "kazeslam: error: sequence not found: /nonexistent/sequence")
+
+add_test(NAME cli.run.unknown_detector COMMAND ${kazeslam_cli} run --sequence ${tum_first37} --detector sift)
+set_tests_properties(cli.run.unknown_detector PROPERTIES
+  PASS_REGULAR_EXPRESSION "unknown detector 'sift' \\(expected one of akaze, fast, orb, harris\\)")

@@ -6,6 +6,7 @@ add_executable(kazeslam
   eval_command.cpp
   sequence_command.cpp
   render_command.cpp
+  run_command.cpp
   trajectory_plot.cpp
   options_cli.cpp
   timing.cpp)
@@ -15,3 +16,4 @@ install(TARGETS kazeslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(kazeslam PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
 target_link_libraries(kazeslam PRIVATE kazeslam::render)
 target_link_libraries(kazeslam PRIVATE kazeslam::io)
+target_link_libraries(kazeslam PRIVATE kazeslam::slam)

@@ -1,0 +1,175 @@
+// Patch storage, plane-induced warping and ZNCC search inside the gate.
+#include "kazeslam/slam/patches.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/LU>
+#include <opencv2/imgproc.hpp>
+
+#include "kazeslam/slam/measurement.hpp"
+
+namespace kazeslam::slam {
+
+void PatchOptions::validate() const {
+  if (stored_size < 3 || stored_size % 2 == 0) throw std::invalid_argument("patch stored_size must be odd and at least 3");
+  if (template_size < 3 || template_size % 2 == 0 || template_size > stored_size) {
+    throw std::invalid_argument("patch template_size must be odd, at least 3 and not above stored_size");
+  }
+  if (!(min_correlation > -1.0 && min_correlation < 1.0)) throw std::invalid_argument("patch min_correlation must lie in (-1, 1)");
+  if (!(min_template_std >= 0.0 && std::isfinite(min_template_std))) {
+    throw std::invalid_argument("patch min_template_std must be finite and non-negative");
+  }
+}
+
+StoredPatch store_patch(const cv::Mat& image, const Eigen::Vector2d& centre, const CameraPose& pose,
+                        const Eigen::Vector3d& normal_world, int size) {
+  StoredPatch patch;
+  cv::getRectSubPix(image, cv::Size(size, size), cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())),
+                    patch.pixels, CV_32F);
+  patch.centre = centre;
+  patch.pose = pose;
+  patch.normal_world = normal_world.normalized();
+  return patch;
+}
+
+namespace {
+
+// Normalised coordinates in the current view -> homogeneous normalised coordinates in the initial view,
+// through the plane n^T Y = n^T X: H = R1^T R2 + R1^T (r2 - r1) n^T R2 / (n^T (X - r2)).
+std::optional<Eigen::Matrix3d> plane_homography(const StoredPatch& patch, const Eigen::Vector4d& point_world,
+                                                const CameraPose& current) {
+  const Eigen::Vector3d& n = patch.normal_world;
+  const double w = point_world[3];
+  const double scaled_distance = n.dot(point_world.head<3>() - w * current.position);  // w * n^T (X - r2)
+  if (!(std::abs(scaled_distance) > 1e-12)) return std::nullopt;
+  // A negative inverse distance comes from a distant feature whose rho has wandered below 0 (or a plane
+  // seen from behind): its plane is taken at infinity, where the homography is the pure rotation.
+  const double inverse_distance = std::max(w / scaled_distance, 0.0);
+  const Eigen::Matrix3d r1_t = patch.pose.rotation.transpose();
+  return Eigen::Matrix3d(r1_t * current.rotation + r1_t * (current.position - patch.pose.position) * inverse_distance *
+                                                       n.transpose() * current.rotation);
+}
+
+// Current pixel -> pixel of the initial view.
+std::optional<Eigen::Vector2d> map_to_initial_view(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& homography,
+                                                   const PinholeCamera& camera) {
+  const std::optional<Eigen::Vector3d> ray = camera.back_project(pixel);
+  if (!ray) return std::nullopt;
+  return camera.project(homography * *ray);
+}
+
+}  // namespace
+
+std::optional<cv::Mat1f> predict_template(const StoredPatch& patch, const Eigen::Vector4d& point_world,
+                                          const CameraPose& current, const Eigen::Vector2d& predicted_pixel,
+                                          const PinholeCamera& camera, int template_size) {
+  const std::optional<Eigen::Matrix3d> homography = plane_homography(patch, point_world, current);
+  if (!homography) return std::nullopt;
+  const std::optional<Eigen::Vector2d> centre_image = map_to_initial_view(predicted_pixel, *homography, camera);
+  if (!centre_image) return std::nullopt;
+
+  const int half = template_size / 2;
+  const double stored_half = (patch.pixels.cols - 1) / 2.0;
+  cv::Mat1f map_x(template_size, template_size), map_y(template_size, template_size);
+  for (int dy = -half; dy <= half; ++dy) {
+    for (int dx = -half; dx <= half; ++dx) {
+      const std::optional<Eigen::Vector2d> image =
+          map_to_initial_view(predicted_pixel + Eigen::Vector2d(dx, dy), *homography, camera);
+      if (!image) return std::nullopt;
+      // Offset within the stored patch, relative to its centre pixel.
+      const Eigen::Vector2d in_patch = *image - *centre_image + Eigen::Vector2d::Constant(stored_half);
+      if (!(in_patch.x() >= 0.0 && in_patch.y() >= 0.0 && in_patch.x() <= patch.pixels.cols - 1.0 &&
+            in_patch.y() <= patch.pixels.rows - 1.0)) {
+        return std::nullopt;
+      }
+      map_x(dy + half, dx + half) = static_cast<float>(in_patch.x());
+      map_y(dy + half, dx + half) = static_cast<float>(in_patch.y());
+    }
+  }
+  cv::Mat1f templ;
+  cv::remap(patch.pixels, templ, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return templ;
+}
+
+namespace {
+
+// The vertex offset of the parabola through (-1, before), (0, at), (1, after), within half a pixel.
+double parabola_peak(float before, float at, float after) {
+  const double curvature = static_cast<double>(before) - 2.0 * at + after;
+  if (!(curvature < 0.0)) return 0.0;
+  return std::clamp(0.5 * (static_cast<double>(before) - after) / curvature, -0.5, 0.5);
+}
+
+}  // namespace
+
+std::optional<CorrelationPeak> search_template(const cv::Mat& image, const cv::Mat1f& templ, const Eigen::Vector2d& centre,
+                                               const Eigen::Matrix2d& s, double chi2, double min_correlation) {
+  const int half = templ.cols / 2;
+  const Eigen::Matrix2d s_inverse = s.inverse();
+  if (!s_inverse.allFinite() || !(s.determinant() > 0.0)) return std::nullopt;
+  // Integer template centres inside the gate's bounding box and far enough from the border.
+  const Eigen::Vector2d reach = gate_ellipse(centre, s, chi2).half_extent;
+  const int x0 = std::max(static_cast<int>(std::ceil(centre.x() - reach.x())), half);
+  const int x1 = std::min(static_cast<int>(std::floor(centre.x() + reach.x())), image.cols - 1 - half);
+  const int y0 = std::max(static_cast<int>(std::ceil(centre.y() - reach.y())), half);
+  const int y1 = std::min(static_cast<int>(std::floor(centre.y() + reach.y())), image.rows - 1 - half);
+  if (x0 > x1 || y0 > y1) return std::nullopt;
+
+  cv::Mat1f region;
+  image(cv::Rect(x0 - half, y0 - half, x1 - x0 + 2 * half + 1, y1 - y0 + 2 * half + 1)).convertTo(region, CV_32F);
+  cv::Mat1f scores;
+  cv::matchTemplate(region, templ, scores, cv::TM_CCOEFF_NORMED);
+
+  int best_row = -1, best_col = -1;
+  float best = -2.0f;
+  for (int row = 0; row < scores.rows; ++row) {
+    for (int col = 0; col < scores.cols; ++col) {
+      const Eigen::Vector2d innovation(x0 + col - centre.x(), y0 + row - centre.y());
+      if (scores(row, col) > best && innovation.dot(s_inverse * innovation) < chi2) {
+        best = scores(row, col);
+        best_row = row;
+        best_col = col;
+      }
+    }
+  }
+  if (best_row < 0 || !(best >= min_correlation)) return std::nullopt;
+  CorrelationPeak peak;
+  peak.correlation = best;
+  peak.pixel = {x0 + best_col, y0 + best_row};
+  if (best_col > 0 && best_col + 1 < scores.cols) {
+    peak.pixel.x() += parabola_peak(scores(best_row, best_col - 1), best, scores(best_row, best_col + 1));
+  }
+  if (best_row > 0 && best_row + 1 < scores.rows) {
+    peak.pixel.y() += parabola_peak(scores(best_row - 1, best_col), best, scores(best_row + 1, best_col));
+  }
+  return peak;
+}
+
+PatchMatcher::PatchMatcher(const PinholeCamera& camera, const PatchOptions& options) : camera_(camera), options_(options) {
+  options_.validate();
+}
+
+void PatchMatcher::add_feature(FeatureId id, const cv::KeyPoint& keypoint, const Eigen::Vector3d& ray_world,
+                               const CameraPose& pose, const cv::Mat& image) {
+  patches_[id] = store_patch(image, Eigen::Vector2d(keypoint.pt.x, keypoint.pt.y), pose, ray_world, options_.stored_size);
+}
+
+std::optional<Eigen::Vector2d> PatchMatcher::find(const SearchRequest& request, const CameraPose& pose, const cv::Mat& image) {
+  const auto it = patches_.find(request.id);
+  if (it == patches_.end()) return std::nullopt;
+  const std::optional<cv::Mat1f> templ =
+      predict_template(it->second, request.point_world, pose, request.predicted_pixel, camera_, options_.template_size);
+  if (!templ) return std::nullopt;
+  cv::Scalar mean, std_dev;
+  cv::meanStdDev(*templ, mean, std_dev);
+  if (std_dev[0] < options_.min_template_std) return std::nullopt;
+  const std::optional<CorrelationPeak> peak = search_template(image, *templ, request.predicted_pixel,
+                                                              request.innovation_covariance, request.gate_chi2,
+                                                              options_.min_correlation);
+  if (!peak) return std::nullopt;
+  return peak->pixel;
+}
+
+}  // namespace kazeslam::slam

@@ -1,0 +1,170 @@
+// The state container: feature insertion, removal and re-parametrisation as block copies of the mean and
+// covariance, and the covariance checks and repair.
+#include "kazeslam/slam/state.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace kazeslam::slam {
+
+FilterState::FilterState()
+    : mean_(CameraVector::Zero()), covariance_(Eigen::MatrixXd::Zero(camera_block::size, camera_block::size)) {
+  mean_[camera_block::orientation] = 1.0;
+}
+
+const FeatureSlot* FilterState::find(FeatureId id) const {
+  const auto it = std::lower_bound(slots_.begin(), slots_.end(), id,
+                                   [](const FeatureSlot& slot, FeatureId key) { return slot.id < key; });
+  return it != slots_.end() && it->id == id ? &*it : nullptr;
+}
+
+FeatureSlot* FilterState::find(FeatureId id) {
+  return const_cast<FeatureSlot*>(static_cast<const FilterState&>(*this).find(id));
+}
+
+FeatureId FilterState::add_feature(FeatureKind kind, const Eigen::VectorXd& parameters, const Eigen::MatrixXd& cross,
+                                   const Eigen::MatrixXd& own_covariance, std::uint64_t cycle) {
+  const Eigen::Index size = parameter_count(kind);
+  const Eigen::Index n = dimension();
+  if (parameters.size() != size || cross.rows() != size || cross.cols() != n || own_covariance.rows() != size ||
+      own_covariance.cols() != size) {
+    throw std::invalid_argument("FilterState::add_feature: block sizes do not match the feature kind and state");
+  }
+  mean_.conservativeResize(n + size);
+  mean_.tail(size) = parameters;
+  covariance_.conservativeResize(n + size, n + size);
+  covariance_.bottomLeftCorner(size, n) = cross;
+  covariance_.topRightCorner(n, size) = cross.transpose();
+  covariance_.bottomRightCorner(size, size) = own_covariance;
+
+  FeatureSlot slot;
+  slot.id = next_id_++;
+  slot.kind = kind;
+  slot.offset = n;
+  slot.counts.created_cycle = cycle;
+  slot.counts.last_measured_cycle = cycle;
+  slots_.push_back(slot);
+  return slot.id;
+}
+
+void FilterState::remove_features(std::span<const FeatureId> ids) {
+  std::vector<FeatureId> doomed(ids.begin(), ids.end());
+  std::sort(doomed.begin(), doomed.end());
+  std::vector<Eigen::Index> kept_rows(camera_block::size);
+  for (Eigen::Index i = 0; i < camera_block::size; ++i) kept_rows[i] = i;
+  std::vector<FeatureSlot> kept_slots;
+  kept_slots.reserve(slots_.size());
+  for (FeatureSlot slot : slots_) {
+    if (std::binary_search(doomed.begin(), doomed.end(), slot.id)) continue;
+    const Eigen::Index new_offset = static_cast<Eigen::Index>(kept_rows.size());
+    for (Eigen::Index i = 0; i < slot.size(); ++i) kept_rows.push_back(slot.offset + i);
+    slot.offset = new_offset;
+    kept_slots.push_back(slot);
+  }
+  if (kept_slots.size() == slots_.size()) return;
+  mean_ = Eigen::VectorXd(mean_(kept_rows));
+  covariance_ = Eigen::MatrixXd(covariance_(kept_rows, kept_rows));
+  slots_ = std::move(kept_slots);
+}
+
+void FilterState::remove_all_features() {
+  mean_.conservativeResize(camera_block::size);
+  covariance_.conservativeResize(camera_block::size, camera_block::size);
+  slots_.clear();
+}
+
+void FilterState::reparametrise_feature(FeatureId id, FeatureKind kind, const Eigen::VectorXd& parameters,
+                                        const Eigen::MatrixXd& jacobian) {
+  FeatureSlot* slot = find(id);
+  if (!slot) throw std::invalid_argument("FilterState::reparametrise_feature: unknown feature id");
+  const Eigen::Index old_size = slot->size();
+  const Eigen::Index new_size = parameter_count(kind);
+  if (parameters.size() != new_size || jacobian.rows() != new_size || jacobian.cols() != old_size) {
+    throw std::invalid_argument("FilterState::reparametrise_feature: sizes do not match the kinds");
+  }
+  const Eigen::Index n = dimension();
+  const Eigen::Index before = slot->offset;
+  const Eigen::Index after = n - before - old_size;
+  const Eigen::Index new_n = n - old_size + new_size;
+  const Eigen::Index old_after_start = before + old_size;
+  const Eigen::Index new_after_start = before + new_size;
+
+  Eigen::VectorXd mean(new_n);
+  mean.head(before) = mean_.head(before);
+  mean.segment(before, new_size) = parameters;
+  mean.tail(after) = mean_.tail(after);
+
+  const auto& p = covariance_;
+  Eigen::MatrixXd covariance(new_n, new_n);
+  covariance.topLeftCorner(before, before) = p.topLeftCorner(before, before);
+  covariance.block(0, new_after_start, before, after) = p.block(0, old_after_start, before, after);
+  covariance.block(new_after_start, 0, after, before) = p.block(old_after_start, 0, after, before);
+  covariance.bottomRightCorner(after, after) = p.bottomRightCorner(after, after);
+  const Eigen::MatrixXd rows_before = jacobian * p.block(before, 0, old_size, before);
+  const Eigen::MatrixXd rows_after = jacobian * p.block(before, old_after_start, old_size, after);
+  covariance.block(before, 0, new_size, before) = rows_before;
+  covariance.block(0, before, before, new_size) = rows_before.transpose();
+  covariance.block(before, new_after_start, new_size, after) = rows_after;
+  covariance.block(new_after_start, before, after, new_size) = rows_after.transpose();
+  const Eigen::MatrixXd own = jacobian * p.block(before, before, old_size, old_size) * jacobian.transpose();
+  covariance.block(before, before, new_size, new_size) = 0.5 * (own + own.transpose());
+
+  mean_ = std::move(mean);
+  covariance_ = std::move(covariance);
+  slot->kind = kind;
+  for (FeatureSlot& later : slots_) {
+    if (later.offset > before) later.offset += new_size - old_size;
+  }
+}
+
+void mirror_lower_triangle(Eigen::MatrixXd& matrix) {
+  assert(matrix.rows() == matrix.cols());
+  // Tiles keep both the read (a block column of the lower part) and the write in cache.
+  constexpr Eigen::Index kTile = 32;
+  const Eigen::Index n = matrix.rows();
+  for (Eigen::Index column = 0; column < n; column += kTile) {
+    const Eigen::Index width = std::min(kTile, n - column);
+    for (Eigen::Index row = column + width; row < n; row += kTile) {
+      const Eigen::Index height = std::min(kTile, n - row);
+      matrix.block(column, row, width, height) = matrix.block(row, column, height, width).transpose();
+    }
+    for (Eigen::Index j = 0; j < width; ++j) {
+      for (Eigen::Index i = j + 1; i < width; ++i) matrix(column + j, column + i) = matrix(column + i, column + j);
+    }
+  }
+}
+
+CovarianceHealth check_covariance(const Eigen::MatrixXd& covariance, bool full) {
+  CovarianceHealth health;
+  health.finite = covariance.allFinite();
+  if (!health.finite) return health;
+  if ((covariance.diagonal().array() < 0.0).any()) health.positive_semidefinite = false;
+  if (!full) return health;
+  health.symmetric = covariance == covariance.transpose();
+  if (!health.positive_semidefinite || covariance.size() == 0) return health;
+  // lambda_min(P) > -t  <=>  P + t I is positive definite, which Cholesky decides. The tolerance admits
+  // the legitimate zero eigenvalues (the gauge of the first pose, the norm direction of q) that rounding
+  // makes tiny of either sign, and catches any real loss of definiteness.
+  constexpr double kRelativeTolerance = 1e-9;
+  Eigen::MatrixXd shifted = covariance;
+  shifted.diagonal().array() += kRelativeTolerance * std::max(covariance.diagonal().maxCoeff(), 1e-300);
+  health.positive_semidefinite = Eigen::LLT<Eigen::MatrixXd>(shifted).info() == Eigen::Success;
+  return health;
+}
+
+bool repair_covariance(Eigen::MatrixXd& covariance) {
+  if (!covariance.allFinite()) return false;
+  const Eigen::MatrixXd symmetric = 0.5 * (covariance + covariance.transpose());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::VectorXd clipped = solver.eigenvalues().cwiseMax(0.0);
+  covariance = solver.eigenvectors() * clipped.asDiagonal() * solver.eigenvectors().transpose();
+  mirror_lower_triangle(covariance);
+  return true;
+}
+
+}  // namespace kazeslam::slam
