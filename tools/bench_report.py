@@ -21,12 +21,13 @@ def load(path):
     for b in data["benchmarks"]:
         if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
             continue
-        name = b.get("run_name", b["name"]).replace("/real_time", "")
-        detector, _, size = name.partition("/")
-        if detector in ("cpu", "opencv_akaze", "opencl"):
-            threads, _, size = size.partition("/")
-            detector = f"{detector} {threads.replace('threads:', '')}T"
-        runs[size.replace("/", "x")].append((detector, b))
+        tokens = b.get("run_name", b["name"]).split("/")
+        detector = tokens[0]
+        size = [t for t in tokens[1:] if t.isdigit()]
+        threads = [t.split(":")[1] for t in tokens if t.startswith("threads:")]
+        if threads:
+            detector = f"{detector} {threads[0]}T"
+        runs["x".join(size)].append((detector, b))
     return data.get("context", {}), runs
 
 
