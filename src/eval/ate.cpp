@@ -100,15 +100,16 @@ std::optional<RpeStatistics> relative_pose_error(std::span<const StampedPose> gr
     const StampedPose& q_l = ground_truth[l];
     const StampedPose& p_k = estimate[k];
     const StampedPose& p_l = estimate[l];
-    // With A = Q_k^-1 Q_l and B = P_k^-1 P_l, E = A^-1 B has rotation R_A^T R_B and translation
-    // R_A^T (t_B - t_A), whose norm is |t_B - t_A|.
+    // With A = Q_k^-1 Q_l and B = P_k^-1 P_l, evaluate_rpe.py's error is E = B A^-1: rotation R_B R_A^T
+    // and translation t_B - R_B R_A^T t_A (the order matters for the translation when R_A != R_B).
     const Eigen::Vector3d true_motion = q_k.orientation.conjugate() * (q_l.position - q_k.position);
     const Eigen::Vector3d estimated_motion =
         options.estimate_scale * (p_k.orientation.conjugate() * (p_l.position - p_k.position));
     const Eigen::Quaterniond true_turn = q_k.orientation.conjugate() * q_l.orientation;
     const Eigen::Quaterniond estimated_turn = p_k.orientation.conjugate() * p_l.orientation;
-    translation_errors.push_back((estimated_motion - true_motion).norm());
-    rotation_errors_deg.push_back(rotation_angle(true_turn.conjugate() * estimated_turn) * 180.0 / std::numbers::pi);
+    const Eigen::Quaterniond error_turn = estimated_turn * true_turn.conjugate();
+    translation_errors.push_back((estimated_motion - error_turn * true_motion).norm());
+    rotation_errors_deg.push_back(rotation_angle(error_turn) * 180.0 / std::numbers::pi);
   }
   if (translation_errors.empty()) return std::nullopt;
   RpeStatistics statistics;

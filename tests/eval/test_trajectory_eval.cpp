@@ -257,9 +257,10 @@ TEST(Rpe, ConstantTurnRateDriftGivesItsPerSecondError) {
   EXPECT_NEAR(rpe->rotation_deg.mean, 2.0, 1e-10);
   EXPECT_NEAR(rpe->rotation_deg.min, 2.0, 1e-10);
   EXPECT_NEAR(rpe->rotation_deg.max, 2.0, 1e-10);
-  // E's translation is the gap between the two motions seen from each frame at pose k: the true 1 m
-  // motion seen from a heading 2 deg/s * t_k off. Its length is 2 sin(angle / 2) per metre.
-  const double first_angle = 0.0, last_angle = 2.0 * 3.8 * std::numbers::pi / 180;
+  // E = B A^-1 (evaluate_rpe.py's order): its translation is the estimated 1 m motion minus the true one
+  // turned by the rotation error, two unit vectors whose headings differ by the 2 deg/s * t_k the estimate
+  // has drifted by pose k plus the 2 deg it turns too far within the pair: 2 sin(angle / 2) per metre.
+  const double first_angle = 2.0 * std::numbers::pi / 180, last_angle = (2.0 + 2.0 * 3.8) * std::numbers::pi / 180;
   EXPECT_NEAR(rpe->translation.min, 2 * std::sin(first_angle / 2), 1e-12);
   EXPECT_NEAR(rpe->translation.max, 2 * std::sin(last_angle / 2), 1e-12);
 }

@@ -63,7 +63,8 @@ struct RpeStatistics {
 
 // Relative pose errors of associated poses (ground_truth[k] and estimate[k] belong together, in time
 // order): for each k, the pose l whose estimate stamp is closest to stamp_k + delta gives
-// E = (Q_k^-1 Q_l)^-1 (P_k^-1 P_l) with Q the ground truth and P the estimate. As in evaluate_rpe.py a
+// E = (P_k^-1 P_l) (Q_k^-1 Q_l)^-1 with Q the ground truth and P the estimate, the order evaluate_rpe.py
+// uses (its ominus of the backward motions). As in evaluate_rpe.py a
 // pair whose l is the last pose is left out (it stands for every stamp past the end); so is one with
 // l == k (a gap of more than 2 delta). Nothing when no pair remains. Throws std::invalid_argument when
 // the spans differ in size or delta is not positive.
