@@ -1,5 +1,6 @@
-// The opencl backend against the reference backend, level by level and keypoint by keypoint, its
-// determinism, its program cache and its errors. Without an OpenCL platform these tests skip; the
+// The opencl backend's own cases against the reference backend (kernels wider than the image), its
+// determinism, its program cache and its errors (the shared agreement cases are in
+// test_backend_agreement.cpp). Without an OpenCL platform these tests skip; the
 // naming and auto-selection tests run everywhere.
 #include <gtest/gtest.h>
 
@@ -16,6 +17,7 @@
 #include "scalespace/opencl_context.hpp"
 #include "scalespace/opencl_kernel_sources.hpp"
 #include "support/backend_agreement.hpp"
+#include "support/opencl_available.hpp"
 #include "support/test_data.hpp"
 #include "support/test_images.hpp"
 
@@ -26,13 +28,6 @@ using test::expect_keypoints_agree;
 using test::expect_levels_agree;
 using test::identical;
 
-bool have_opencl() {
-  static const bool available = !opencl::list_devices().empty();
-  return available;
-}
-
-#define KAZESLAM_SKIP_WITHOUT_OPENCL() \
-  if (!have_opencl()) GTEST_SKIP() << "skipped: no OpenCL platform"
 
 template <class F>
 std::string runtime_error_of(F&& f) {
@@ -73,61 +68,6 @@ std::filesystem::path fresh_directory(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
-}
-
-TEST(OpenClBackend, MatchesReferenceOnGraf) {
-  KAZESLAM_SKIP_WITHOUT_OPENCL();
-  const cv::Mat image = test::graf_640x480();
-  KAZESLAM_SKIP_IF_MISSING(image, test::opencv_samples_dir() / "graf1.png");
-  Detector opencl({}, BackendKind::OpenCL, 2);
-  Detector reference({}, BackendKind::Reference, 1);
-  const Keypoints a = opencl.detect(image);
-  const Keypoints b = reference.detect(image);
-  expect_levels_agree(opencl, reference);
-  expect_keypoints_agree(a, b);
-}
-
-class OpenClBackendOptions : public ::testing::TestWithParam<Diffusivity> {};
-
-TEST_P(OpenClBackendOptions, MatchesReferenceForEveryDiffusivity) {
-  KAZESLAM_SKIP_WITHOUT_OPENCL();
-  DetectorOptions options;
-  options.diffusivity = GetParam();
-  options.border_margin = 0.0f;
-  const cv::Mat image = test::textured_image(331, 247);  // odd sizes exercise the non-integer area halving
-  Detector opencl(options, BackendKind::OpenCL, 2);
-  Detector reference(options, BackendKind::Reference, 1);
-  const Keypoints a = opencl.detect(image);
-  const Keypoints b = reference.detect(image);
-  expect_levels_agree(opencl, reference);
-  expect_keypoints_agree(a, b);
-  EXPECT_GT(b.size(), 10u);
-}
-
-INSTANTIATE_TEST_SUITE_P(AllDiffusivities, OpenClBackendOptions,
-                         ::testing::Values(Diffusivity::PeronaMalikG1, Diffusivity::PeronaMalikG2,
-                                           Diffusivity::Weickert, Diffusivity::Charbonnier),
-                         [](const auto& test_info) { return std::string(to_string(test_info.param)); });
-
-TEST(OpenClBackend, OtherOptionsMatchReference) {
-  KAZESLAM_SKIP_WITHOUT_OPENCL();
-  DetectorOptions options;
-  options.octaves = 3;
-  options.sublevels = 3;
-  options.sigma0 = 2.0f;
-  options.threshold = 0.0005f;
-  options.derivative_factor = 1.2f;
-  options.subpixel = false;
-  options.border_margin = 2.0f;
-  options.contrast_percentile = 0.5f;
-  options.contrast_bins = 1000;
-  const cv::Mat image = test::textured_image(256, 200);
-  Detector opencl(options, BackendKind::OpenCL, 2);
-  Detector reference(options, BackendKind::Reference, 1);
-  const Keypoints a = opencl.detect(image);
-  const Keypoints b = reference.detect(image);
-  expect_levels_agree(opencl, reference);
-  expect_keypoints_agree(a, b);
 }
 
 // Kernels wider than a vector of pixels and than the level itself take the lane-by-lane border path.

@@ -1,0 +1,78 @@
+// Every fast backend against the reference backend on the same cases, level by level and keypoint by
+// keypoint (tolerances in support/backend_agreement.hpp): a real photograph with the default options,
+// every diffusivity on an odd-sized image (non-integer area halving), and a set of non-default options.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "kazeslam/scalespace/detector.hpp"
+#include "support/backend_agreement.hpp"
+#include "support/opencl_available.hpp"
+#include "support/test_data.hpp"
+#include "support/test_images.hpp"
+
+namespace kazeslam::scalespace {
+namespace {
+
+struct AgreementCase {
+  BackendKind backend;
+  std::string name;
+  DetectorOptions options;
+  std::function<cv::Mat()> image;
+  std::size_t minimum_keypoints;
+};
+
+void PrintTo(const AgreementCase& c, std::ostream* os) { *os << to_string(c.backend) << "/" << c.name; }
+
+std::vector<AgreementCase> agreement_cases() {
+  std::vector<AgreementCase> cases;
+  for (BackendKind backend : {BackendKind::Cpu, BackendKind::OpenCL}) {
+    cases.push_back({backend, "graf", {}, test::graf_640x480, 100});
+    for (Diffusivity d : {Diffusivity::PeronaMalikG1, Diffusivity::PeronaMalikG2, Diffusivity::Weickert,
+                          Diffusivity::Charbonnier}) {
+      DetectorOptions options;
+      options.diffusivity = d;
+      options.border_margin = 0.0f;
+      cases.push_back({backend, std::string(to_string(d)), options, [] { return test::textured_image(331, 247); }, 10});
+    }
+    DetectorOptions other;
+    other.octaves = 3;
+    other.sublevels = 3;
+    other.sigma0 = 2.0f;
+    other.threshold = 0.0005f;
+    other.derivative_factor = 1.2f;
+    other.subpixel = false;
+    other.border_margin = 2.0f;
+    other.contrast_percentile = 0.5f;
+    other.contrast_bins = 1000;
+    cases.push_back({backend, "other_options", other, [] { return test::textured_image(256, 200); }, 1});
+  }
+  return cases;
+}
+
+class BackendAgreement : public ::testing::TestWithParam<AgreementCase> {};
+
+TEST_P(BackendAgreement, MatchesReference) {
+  const AgreementCase& c = GetParam();
+  if (c.backend == BackendKind::OpenCL) KAZESLAM_SKIP_WITHOUT_OPENCL();
+  const cv::Mat image = c.image();
+  KAZESLAM_SKIP_IF_MISSING(image, test::opencv_samples_dir() / "graf1.png");
+  Detector fast(c.options, c.backend, 2);
+  Detector reference(c.options, BackendKind::Reference, 1);
+  const Keypoints a = fast.detect(image);
+  const Keypoints b = reference.detect(image);
+  test::expect_levels_agree(fast, reference);
+  test::expect_keypoints_agree(a, b);
+  EXPECT_GE(b.size(), c.minimum_keypoints);
+}
+
+INSTANTIATE_TEST_SUITE_P(FastBackends, BackendAgreement, ::testing::ValuesIn(agreement_cases()),
+                         [](const auto& test_info) {
+                           return std::string(to_string(test_info.param.backend)) + "_" + test_info.param.name;
+                         });
+
+}  // namespace
+}  // namespace kazeslam::scalespace
