@@ -33,3 +33,12 @@ set_tests_properties(cli.run.missing_sequence PROPERTIES
 add_test(NAME cli.run.unknown_detector COMMAND ${kazeslam_cli} run --sequence ${tum_first37} --detector sift)
 set_tests_properties(cli.run.unknown_detector PROPERTIES
   PASS_REGULAR_EXPRESSION "unknown detector 'sift' \\(expected one of akaze, fast, orb, harris\\)")
+
+# The README's main job, shortened: render, track, ATE and plot.
+add_test(NAME cli.demo.short COMMAND ${kazeslam_cli} demo --out ${CMAKE_CURRENT_BINARY_DIR}/demo --duration 1)
+set_tests_properties(cli.demo.short PROPERTIES
+  PASS_REGULAR_EXPRESSION "rendered 31 frames.*frames: +[0-9]+ tracked.*ATE rmse: +[0-9.]+ m after SE\\(3\\) alignment, [0-9.]+ m after Sim\\(3\\).*trajectory plot written")
+
+add_test(NAME cli.detect.opencl COMMAND ${kazeslam_cli} detect ${graf1} --backend opencl --width 320 --height 240 --repeat 1 --json)
+set_tests_properties(cli.detect.opencl PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"keypoints\":[1-9][0-9]*.*\"backend\":\"opencl\"|no OpenCL platform")

@@ -7,6 +7,7 @@ add_executable(kazeslam
   sequence_command.cpp
   render_command.cpp
   run_command.cpp
+  demo_command.cpp
   trajectory_plot.cpp
   options_cli.cpp
   timing.cpp)

@@ -12,5 +12,6 @@ void add_eval_command(CLI::App& app);
 void add_sequence_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 
 }  // namespace kazeslam::cli

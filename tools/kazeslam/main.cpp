@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   kazeslam::cli::add_sequence_command(app);
   kazeslam::cli::add_render_command(app);
   kazeslam::cli::add_run_command(app);
+  kazeslam::cli::add_demo_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

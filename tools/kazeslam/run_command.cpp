@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "run_sequence.hpp"
+#include "trajectory_plot.hpp"
 #include "kazeslam/eval/ate.hpp"
 #include "kazeslam/io/sequence.hpp"
 #include "kazeslam/slam/detector.hpp"
@@ -20,18 +22,6 @@
 namespace kazeslam::cli {
 
 namespace {
-
-struct RunArgs {
-  std::string sequence;
-  std::string calibration_yaml;
-  std::string preset;
-  std::string detector = "akaze";
-  std::string backend = "cpu";
-  int threads = 0;
-  std::string trajectory_out;
-  std::string stats_csv;
-  bool json = false;
-};
 
 slam::CameraIntrinsics to_intrinsics(const io::Calibration& c) {
   slam::CameraIntrinsics out;
@@ -84,7 +74,9 @@ std::string number_or_null(const std::optional<double>& value) {
   return out.str();
 }
 
-void run(const RunArgs& args) {
+}  // namespace
+
+void run_sequence(const RunArgs& args) {
   // The arguments first, the files after.
   slam::DetectorSettings detector_settings;
   detector_settings.akaze_backend = scalespace::parse_backend(args.backend);
@@ -127,6 +119,9 @@ void run(const RunArgs& args) {
 
   if (!args.trajectory_out.empty()) eval::write_tum_trajectory(args.trajectory_out, trajectory);
   if (!args.stats_csv.empty()) write_stats_csv(args.stats_csv, frames);
+  if (!args.plot_png.empty() && !sequence->ground_truth()) {
+    throw std::runtime_error("--plot needs ground truth, and sequence " + args.sequence + " has none");
+  }
 
   std::size_t lost = 0, degraded = 0;
   for (const FrameRecord& f : frames) {
@@ -143,6 +138,9 @@ void run(const RunArgs& args) {
     } catch (const std::invalid_argument& e) {
       evaluation_error = e.what();
     }
+  }
+  if (evaluation && !args.plot_png.empty()) {
+    plot_trajectory_errors(args.plot_png, *sequence->ground_truth(), trajectory, *evaluation);
   }
   const std::optional<double> ate_se3 = evaluation ? std::optional(evaluation->se3.statistics.rmse) : std::nullopt;
   const std::optional<double> ate_sim3 = evaluation ? std::optional(evaluation->sim3.statistics.rmse) : std::nullopt;
@@ -171,9 +169,8 @@ void run(const RunArgs& args) {
   }
   if (!args.trajectory_out.empty()) std::cout << "trajectory written to " << args.trajectory_out << "\n";
   if (!args.stats_csv.empty()) std::cout << "statistics written to " << args.stats_csv << "\n";
+  if (evaluation && !args.plot_png.empty()) std::cout << "trajectory plot written to " << args.plot_png << "\n";
 }
-
-}  // namespace
 
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
@@ -187,8 +184,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "AKAZE threads (0: every core)")->capture_default_str();
   cmd->add_option("--out", args->trajectory_out, "Write the estimated trajectory (TUM format)");
   cmd->add_option("--stats", args->stats_csv, "Write per-frame statistics (CSV)");
+  cmd->add_option("--plot", args->plot_png, "Write the top view and error plot (needs ground truth)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] { run_sequence(*args); });
 }
 
 }  // namespace kazeslam::cli

@@ -1,0 +1,25 @@
+// The tracker over a whole sequence, shared by `kazeslam run` and `kazeslam demo`.
+#pragma once
+
+#include <string>
+
+namespace kazeslam::cli {
+
+struct RunArgs {
+  std::string sequence;
+  std::string calibration_yaml;
+  std::string preset;
+  std::string detector = "akaze";
+  std::string backend = "cpu";
+  int threads = 0;
+  std::string trajectory_out;
+  std::string stats_csv;
+  std::string plot_png;
+  bool json = false;
+};
+
+// Runs the tracker over the sequence, writes the requested files and prints the summary (text or JSON),
+// with the ATE when the sequence has ground truth.
+void run_sequence(const RunArgs& args);
+
+}  // namespace kazeslam::cli
