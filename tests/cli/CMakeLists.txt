@@ -42,3 +42,12 @@ set_tests_properties(cli.demo.short PROPERTIES
 add_test(NAME cli.detect.opencl COMMAND ${kazeslam_cli} detect ${graf1} --backend opencl --width 320 --height 240 --repeat 1 --json)
 set_tests_properties(cli.detect.opencl PROPERTIES
   PASS_REGULAR_EXPRESSION "\"keypoints\":[1-9][0-9]*.*\"backend\":\"opencl\"|no OpenCL platform")
+
+# Rendered motion blur along the real fr1_xyz trajectory, tracked to the end (issue: EKF MonoSLAM tests).
+set(fr1_xyz ${KAZESLAM_SHARED_DIR}/data/tum/groundtruth/fr1_xyz.txt)
+if(EXISTS ${fr1_xyz})
+  add_test(NAME cli.run.rendered_fr1_xyz_blur COMMAND ${CMAKE_COMMAND}
+    -DKAZESLAM=$<TARGET_FILE:kazeslam> -DTRAJECTORY=${fr1_xyz} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fr1_xyz_blur
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_render_and_track.cmake)
+  set_tests_properties(cli.run.rendered_fr1_xyz_blur PROPERTIES TIMEOUT 600)
+endif()
