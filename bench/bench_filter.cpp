@@ -19,21 +19,7 @@ namespace {
 using namespace kazeslam::slam;
 
 // The TUM freiburg1 camera.
-PinholeCamera freiburg1() {
-  CameraIntrinsics c;
-  c.fx = 517.306408;
-  c.fy = 516.469215;
-  c.cx = 318.643040;
-  c.cy = 255.313989;
-  c.k1 = 0.262383;
-  c.k2 = -0.953104;
-  c.p1 = -0.005358;
-  c.p2 = 0.002628;
-  c.k3 = 1.163314;
-  c.width = 640;
-  c.height = 480;
-  return PinholeCamera(c);
-}
+PinholeCamera freiburg1() { return PinholeCamera(intrinsics_of(kazeslam::io::calibration_preset("fr1"))); }
 
 // Points 2 to 6 m in front of a camera at the origin, each the start of an inverse-depth feature (so the
 // covariance is correlated with the camera as in a real run); `xyz` converts them all to points.

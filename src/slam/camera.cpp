@@ -10,6 +10,22 @@
 
 namespace kazeslam::slam {
 
+CameraIntrinsics intrinsics_of(const io::Calibration& calibration) {
+  CameraIntrinsics intrinsics;
+  intrinsics.fx = calibration.fx;
+  intrinsics.fy = calibration.fy;
+  intrinsics.cx = calibration.cx;
+  intrinsics.cy = calibration.cy;
+  intrinsics.k1 = calibration.k1;
+  intrinsics.k2 = calibration.k2;
+  intrinsics.p1 = calibration.p1;
+  intrinsics.p2 = calibration.p2;
+  intrinsics.k3 = calibration.k3;
+  intrinsics.width = calibration.width;
+  intrinsics.height = calibration.height;
+  return intrinsics;
+}
+
 void CameraIntrinsics::validate() const {
   const std::pair<const char*, double> values[] = {{"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}, {"k1", k1},
                                                    {"k2", k2}, {"p1", p1}, {"p2", p2}, {"k3", k3}};

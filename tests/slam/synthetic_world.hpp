@@ -20,21 +20,7 @@
 namespace kazeslam::test {
 
 // The TUM freiburg1 colour camera (reference.md section 3).
-inline slam::CameraIntrinsics freiburg1_intrinsics() {
-  slam::CameraIntrinsics c;
-  c.fx = 517.306408;
-  c.fy = 516.469215;
-  c.cx = 318.643040;
-  c.cy = 255.313989;
-  c.k1 = 0.262383;
-  c.k2 = -0.953104;
-  c.p1 = -0.005358;
-  c.p2 = 0.002628;
-  c.k3 = 1.163314;
-  c.width = 640;
-  c.height = 480;
-  return c;
-}
+inline slam::CameraIntrinsics freiburg1_intrinsics() { return slam::intrinsics_of(io::calibration_preset("fr1")); }
 
 // Uniform random points in an axis-aligned box.
 inline std::vector<Eigen::Vector3d> random_points(std::size_t count, const Eigen::Vector3d& low, const Eigen::Vector3d& high,

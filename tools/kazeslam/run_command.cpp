@@ -15,6 +15,7 @@
 #include "trajectory_plot.hpp"
 #include "kazeslam/eval/ate.hpp"
 #include "kazeslam/io/sequence.hpp"
+#include "kazeslam/slam/camera.hpp"
 #include "kazeslam/slam/detector.hpp"
 #include "kazeslam/slam/tracker.hpp"
 #include "timing.hpp"
@@ -22,22 +23,6 @@
 namespace kazeslam::cli {
 
 namespace {
-
-slam::CameraIntrinsics to_intrinsics(const io::Calibration& c) {
-  slam::CameraIntrinsics out;
-  out.fx = c.fx;
-  out.fy = c.fy;
-  out.cx = c.cx;
-  out.cy = c.cy;
-  out.k1 = c.k1;
-  out.k2 = c.k2;
-  out.p1 = c.p1;
-  out.p2 = c.p2;
-  out.k3 = c.k3;
-  out.width = c.width;
-  out.height = c.height;
-  return out;
-}
 
 struct FrameRecord {
   slam::FrameStats stats;
@@ -93,7 +78,7 @@ void run_sequence(const RunArgs& args) {
   slam::TrackerOptions options;
   // One tick is one frame of the camera's nominal rate, as in the reference (its noise values are per frame).
   if (calibration.fps > 0.0) options.tick_seconds = 1.0 / calibration.fps;
-  slam::Tracker tracker(to_intrinsics(calibration), options);
+  slam::Tracker tracker(slam::intrinsics_of(calibration), options);
 
   eval::Trajectory trajectory;
   std::vector<FrameRecord> frames;

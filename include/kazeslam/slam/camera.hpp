@@ -6,9 +6,11 @@
 
 #include <Eigen/Core>
 
+#include "kazeslam/io/calibration.hpp"
+
 namespace kazeslam::slam {
 
-// The filter's own copy of the calibration (io::Calibration converts to it field by field).
+// The filter's own copy of the calibration (intrinsics_of converts an io::Calibration).
 struct CameraIntrinsics {
   double fx = 0.0;  // focal lengths and principal point, pixels
   double fy = 0.0;
@@ -26,6 +28,10 @@ struct CameraIntrinsics {
   // are not positive.
   void validate() const;
 };
+
+// The intrinsics of a calibration (file, preset or dataset).
+CameraIntrinsics intrinsics_of(const io::Calibration& calibration);
+
 
 class PinholeCamera {
  public:
