@@ -91,22 +91,24 @@ constexpr std::array kErrorNames = {
     ErrorName{-1001, "CL_PLATFORM_NOT_FOUND_KHR"},
 };
 
-std::string platform_string(cl_platform_id platform, cl_platform_info what) {
+// A string property of a platform or device: clGetPlatformInfo or clGetDeviceInfo asked for the size, then
+// for the text, whose terminating NUL is dropped.
+template <class Handle, class Info, class Query>
+std::string info_string(Query query, const char* query_name, Handle handle, Info what) {
   std::size_t size = 0;
-  check(clGetPlatformInfo(platform, what, 0, nullptr, &size), "clGetPlatformInfo");
+  check(query(handle, what, 0, nullptr, &size), query_name);
   std::string text(size, '\0');
-  check(clGetPlatformInfo(platform, what, size, text.data(), nullptr), "clGetPlatformInfo");
+  check(query(handle, what, size, text.data(), nullptr), query_name);
   text.resize(std::strlen(text.c_str()));
   return text;
 }
 
+std::string platform_string(cl_platform_id platform, cl_platform_info what) {
+  return info_string(clGetPlatformInfo, "clGetPlatformInfo", platform, what);
+}
+
 std::string device_string(cl_device_id device, cl_device_info what) {
-  std::size_t size = 0;
-  check(clGetDeviceInfo(device, what, 0, nullptr, &size), "clGetDeviceInfo");
-  std::string text(size, '\0');
-  check(clGetDeviceInfo(device, what, size, text.data(), nullptr), "clGetDeviceInfo");
-  text.resize(std::strlen(text.c_str()));
-  return text;
+  return info_string(clGetDeviceInfo, "clGetDeviceInfo", device, what);
 }
 
 template <class T>
