@@ -77,7 +77,21 @@ Tracker::Tracker(const CameraIntrinsics& intrinsics, const TrackerOptions& optio
   last_good_camera_ = state_.camera();
 }
 
+bool Tracker::wants_detections() const {
+  return last_inliers_ < static_cast<std::size_t>(options_.map.target_measured_features + options_.map.detection_margin);
+}
+
+void Tracker::add_detections(std::span<const cv::KeyPoint> detections) {
+  if (!previous_image_.empty()) previous_detections_.assign(detections.begin(), detections.end());
+}
+
 FrameResult Tracker::process(const cv::Mat& image, double timestamp, std::span<const cv::KeyPoint> detections) {
+  FrameResult result = process(image, timestamp);
+  add_detections(detections);
+  return result;
+}
+
+FrameResult Tracker::process(const cv::Mat& image, double timestamp) {
   const Elapsed total;
   FrameStats stats;
   stats.frame = static_cast<std::size_t>(cycle_++);  // cycle_ counts from 1 while the frame is processed
@@ -110,12 +124,11 @@ FrameResult Tracker::process(const cv::Mat& image, double timestamp, std::span<c
   }
   stats.degraded = !stats.lost && (!tracked || stats.issues.any());
 
+  previous_detections_.clear();  // until add_detections() brings this image's
   if (grey.empty()) {
     previous_image_.release();
-    previous_detections_.clear();
   } else {
     previous_image_ = grey.clone();  // the caller may reuse its buffer
-    previous_detections_.assign(detections.begin(), detections.end());
   }
   last_good_camera_ = state_.camera();
 

@@ -7,14 +7,12 @@ add_executable(kazeslam
   sequence_command.cpp
   render_command.cpp
   run_command.cpp
+  progress_bar.cpp
   demo_command.cpp
   trajectory_plot.cpp
   options_cli.cpp
   timing.cpp)
-target_link_libraries(kazeslam PRIVATE kazeslam::scalespace kazeslam::eval CLI11::CLI11 opencv_imgcodecs
-                      opencv_imgproc kazeslam_warnings)
-install(TARGETS kazeslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_link_libraries(kazeslam PRIVATE kazeslam::scalespace kazeslam::eval kazeslam::io kazeslam::render kazeslam::slam
+                      kazeslam::pipeline CLI11::CLI11 opencv_imgcodecs opencv_imgproc kazeslam_warnings)
 target_compile_definitions(kazeslam PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
-target_link_libraries(kazeslam PRIVATE kazeslam::render)
-target_link_libraries(kazeslam PRIVATE kazeslam::io)
-target_link_libraries(kazeslam PRIVATE kazeslam::slam)
+install(TARGETS kazeslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

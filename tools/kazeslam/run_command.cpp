@@ -1,5 +1,8 @@
-// kazeslam run: EKF MonoSLAM on an image sequence - the TUM trajectory, per-frame statistics and, when the
-// sequence has ground truth, the absolute trajectory error.
+// kazeslam run: EKF MonoSLAM on an image sequence through the tracking pipeline - the TUM trajectory,
+// per-frame statistics, the time per stage and, when the sequence has ground truth, the trajectory error.
+#include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -11,42 +14,48 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "run_sequence.hpp"
-#include "trajectory_plot.hpp"
 #include "kazeslam/eval/ate.hpp"
 #include "kazeslam/io/sequence.hpp"
+#include "kazeslam/pipeline/pipeline.hpp"
 #include "kazeslam/slam/camera.hpp"
 #include "kazeslam/slam/detector.hpp"
 #include "kazeslam/slam/tracker.hpp"
+#include "progress_bar.hpp"
+#include "run_sequence.hpp"
 #include "timing.hpp"
+#include "trajectory_plot.hpp"
 
 namespace kazeslam::cli {
 
 namespace {
 
 struct FrameRecord {
+  std::size_t index = 0;
   slam::FrameStats stats;
+  bool detected = false;
   std::size_t detections = 0;
-  double detect_ms = 0.0;
+  pipeline::FrameTimes times;
 };
 
 void write_stats_csv(const std::string& path, const std::vector<FrameRecord>& frames) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);
-  out << "frame,timestamp,dt_ticks,features,inverse_depth,xyz,state_dimension,detections,predicted,searched,matched,"
-         "low_innovation_inliers,rescued,added,deleted,converted,hypotheses,detect_ms,map_ms,prediction_ms,"
-         "measurement_ms,matching_ms,ransac_ms,low_update_ms,rescue_ms,high_update_ms,filter_ms,degraded,lost,issues\n"
+  out << "frame,timestamp,dt_ticks,features,inverse_depth,xyz,state_dimension,detected,detections,predicted,searched,"
+         "matched,low_innovation_inliers,rescued,added,deleted,converted,hypotheses,read_ms,detect_ms,detect_wait_ms,"
+         "map_ms,prediction_ms,measurement_ms,matching_ms,ransac_ms,low_update_ms,rescue_ms,high_update_ms,filter_ms,"
+         "latency_ms,degraded,lost,issues\n"
       << std::setprecision(17);
   for (const FrameRecord& f : frames) {
     const slam::FrameStats& s = f.stats;
     const slam::StageTimes& t = s.times;
-    out << s.frame << ',' << s.timestamp << ',' << std::setprecision(6) << s.dt_ticks << ',' << s.features << ','
-        << s.inverse_depth_features << ',' << s.xyz_features << ',' << s.state_dimension << ',' << f.detections << ','
-        << s.predicted << ',' << s.searched << ',' << s.matched << ',' << s.low_innovation_inliers << ',' << s.rescued
-        << ',' << s.added << ',' << s.deleted << ',' << s.converted << ',' << s.hypotheses << ',' << f.detect_ms << ','
-        << t.map_management << ',' << t.prediction << ',' << t.measurement_prediction << ',' << t.matching << ','
-        << t.ransac << ',' << t.low_innovation_update << ',' << t.rescue << ',' << t.high_innovation_update << ','
-        << t.total << ',' << s.degraded << ',' << s.lost << ',' << s.issues.to_string() << '\n'
+    out << f.index << ',' << s.timestamp << ',' << std::setprecision(6) << s.dt_ticks << ',' << s.features << ','
+        << s.inverse_depth_features << ',' << s.xyz_features << ',' << s.state_dimension << ',' << f.detected << ','
+        << f.detections << ',' << s.predicted << ',' << s.searched << ',' << s.matched << ',' << s.low_innovation_inliers
+        << ',' << s.rescued << ',' << s.added << ',' << s.deleted << ',' << s.converted << ',' << s.hypotheses << ','
+        << f.times.read << ',' << f.times.detect << ',' << f.times.detect_wait << ',' << t.map_management << ','
+        << t.prediction << ',' << t.measurement_prediction << ',' << t.matching << ',' << t.ransac << ','
+        << t.low_innovation_update << ',' << t.rescue << ',' << t.high_innovation_update << ',' << t.total << ','
+        << f.times.latency << ',' << s.degraded << ',' << s.lost << ',' << s.issues.to_string() << '\n'
         << std::setprecision(17);
   }
   if (!out) throw std::runtime_error("error while writing " + path);
@@ -59,6 +68,61 @@ std::string number_or_null(const std::optional<double>& value) {
   return out.str();
 }
 
+// Mean milliseconds per tracked frame of each stage, the combined-runtime table of docs/results.md.
+struct StageMeans {
+  double read = 0, detect = 0, map_management = 0, prediction = 0, matching = 0, ransac = 0, update = 0, filter = 0;
+  double detect_wait = 0;
+  std::size_t detected_frames = 0;
+};
+
+StageMeans stage_means(const std::vector<FrameRecord>& frames) {
+  StageMeans m;
+  for (const FrameRecord& f : frames) {
+    const slam::StageTimes& t = f.stats.times;
+    m.read += f.times.read;
+    m.detect += f.times.detect;
+    m.detect_wait += f.times.detect_wait;
+    m.map_management += t.map_management;
+    m.prediction += t.prediction;
+    m.matching += t.measurement_prediction + t.matching;
+    m.ransac += t.ransac;
+    m.update += t.low_innovation_update + t.rescue + t.high_innovation_update;
+    m.filter += t.total;
+    m.detected_frames += f.detected;
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(frames.size()));
+  for (double* v : {&m.read, &m.detect, &m.detect_wait, &m.map_management, &m.prediction, &m.matching, &m.ransac,
+                    &m.update, &m.filter}) {
+    *v /= n;
+  }
+  return m;
+}
+
+std::string stage_means_json(const StageMeans& m) {
+  std::ostringstream out;
+  out << std::setprecision(6) << "{\"read\":" << m.read << ",\"detect\":" << m.detect
+      << ",\"map_management\":" << m.map_management << ",\"prediction\":" << m.prediction
+      << ",\"matching\":" << m.matching << ",\"ransac\":" << m.ransac << ",\"update\":" << m.update
+      << ",\"filter\":" << m.filter << ",\"detect_wait\":" << m.detect_wait << "}";
+  return out.str();
+}
+
+std::atomic<bool> g_interrupted = false;
+
+extern "C" void request_stop(int) { g_interrupted.store(true); }
+
+// Ctrl-C ends the run after the frame in progress, so that what was tracked is still written out.
+class InterruptScope {
+ public:
+  InterruptScope() : previous_(std::signal(SIGINT, request_stop)) { g_interrupted.store(false); }
+  ~InterruptScope() { std::signal(SIGINT, previous_); }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+ private:
+  void (*previous_)(int);
+};
+
 }  // namespace
 
 void run_sequence(const RunArgs& args) {
@@ -67,12 +131,22 @@ void run_sequence(const RunArgs& args) {
   detector_settings.akaze_backend = scalespace::parse_backend(args.backend);
   detector_settings.threads = args.threads;
   const std::unique_ptr<slam::Detector> detector = slam::make_detector(args.detector, detector_settings);
+  pipeline::PipelineOptions pipeline_options;
+  pipeline_options.schedule = args.pipelined ? pipeline::Schedule::Pipelined : pipeline::Schedule::Sequential;
+  pipeline_options.realtime = args.realtime;
+  pipeline_options.playback_speed = args.playback_speed;
+  if (args.frames_in_flight < 1) throw std::invalid_argument("--frames-in-flight must be at least 1");
+  pipeline_options.frames_in_flight = static_cast<std::size_t>(args.frames_in_flight);
+  pipeline_options.validate();
 
   io::SequenceOptions sequence_options;
   if (!args.calibration_yaml.empty()) sequence_options.calibration = io::read_calibration_yaml(args.calibration_yaml);
   if (!args.preset.empty()) sequence_options.calibration = io::calibration_preset(args.preset);
   const std::unique_ptr<io::Sequence> sequence = io::open_sequence(args.sequence, sequence_options);
   if (sequence->size() == 0) throw std::runtime_error("sequence " + args.sequence + " holds no frames");
+  if (!args.plot_png.empty() && !sequence->ground_truth()) {
+    throw std::runtime_error("--plot needs ground truth, and sequence " + args.sequence + " has none");
+  }
   const io::Calibration& calibration = *sequence->calibration();
 
   slam::TrackerOptions options;
@@ -82,39 +156,34 @@ void run_sequence(const RunArgs& args) {
 
   eval::Trajectory trajectory;
   std::vector<FrameRecord> frames;
-  double processing_ms = 0.0;
-  for (std::size_t i = 0; i < sequence->size(); ++i) {
-    // A missing or undecodable image becomes an empty frame, which the tracker reports as a bad image.
-    const io::FrameLoad load = sequence->try_load(i);
-    const Timer frame_time;
-    FrameRecord record;
-    std::vector<cv::KeyPoint> detections;
-    if (load) {
-      const Timer detect_time;
-      detections = detector->detect(load.image);
-      record.detect_ms = detect_time.ms();
-    }
-    record.detections = detections.size();
-    const slam::FrameResult result = tracker.process(load.image, sequence->timestamp(i), detections);
-    processing_ms += frame_time.ms();
-    record.stats = result.stats;
-    frames.push_back(record);
-    trajectory.push_back({sequence->timestamp(i), result.position, result.orientation});
-  }
+  frames.reserve(sequence->size());
+  std::optional<ProgressBar> progress;
+  if (args.progress && !args.json) progress.emplace(sequence->size());
+  const InterruptScope interrupt_scope;
+  const pipeline::PipelineSummary summary = pipeline::run_tracking(
+      *sequence, *detector, tracker, pipeline_options,
+      [&](const pipeline::TrackedFrame& frame) {
+        frames.push_back({frame.index, frame.result.stats, frame.detected, frame.detections.size(), frame.times});
+        trajectory.push_back({frame.timestamp, frame.result.position, frame.result.orientation});
+        if (progress) progress->update(frame.index + 1, frame.index + 1 - frames.size());
+      },
+      &g_interrupted);
+  progress.reset();
 
   if (!args.trajectory_out.empty()) eval::write_tum_trajectory(args.trajectory_out, trajectory);
   if (!args.stats_csv.empty()) write_stats_csv(args.stats_csv, frames);
-  if (!args.plot_png.empty() && !sequence->ground_truth()) {
-    throw std::runtime_error("--plot needs ground truth, and sequence " + args.sequence + " has none");
-  }
 
   std::size_t lost = 0, degraded = 0;
+  std::vector<double> latencies;
   for (const FrameRecord& f : frames) {
     lost += f.stats.lost;
     degraded += f.stats.degraded;
+    latencies.push_back(f.times.latency);
   }
   const std::size_t tracked = frames.size() - lost - degraded;
-  const double fps = processing_ms > 0.0 ? 1000.0 * static_cast<double>(frames.size()) / processing_ms : 0.0;
+  const double fps = summary.frames_per_second();
+  const Summary latency = summarise(latencies);
+  const StageMeans means = stage_means(frames);
   std::optional<eval::Evaluation> evaluation;
   std::string evaluation_error;
   if (const eval::Trajectory* truth = sequence->ground_truth()) {
@@ -129,22 +198,35 @@ void run_sequence(const RunArgs& args) {
   }
   const std::optional<double> ate_se3 = evaluation ? std::optional(evaluation->se3.statistics.rmse) : std::nullopt;
   const std::optional<double> ate_sim3 = evaluation ? std::optional(evaluation->sim3.statistics.rmse) : std::nullopt;
+  const char* schedule = args.pipelined ? "pipelined" : "sequential";
 
   if (args.json) {
     std::cout << "{\"sequence\":\"" << json_escape(sequence->name()) << "\",\"detector\":\"" << args.detector
-              << "\",\"frames\":" << frames.size() << ",\"tracked_frames\":" << tracked
-              << ",\"degraded_frames\":" << degraded << ",\"lost_frames\":" << lost << ",\"fps\":" << std::setprecision(6)
-              << fps << ",\"ate_se3_rmse\":" << number_or_null(ate_se3) << ",\"ate_sim3_rmse\":" << number_or_null(ate_sim3)
-              << ",\"sim3_scale\":"
+              << "\",\"schedule\":\"" << schedule << "\",\"realtime\":" << std::boolalpha << args.realtime
+              << ",\"interrupted\":" << summary.interrupted << std::noboolalpha << ",\"frames\":" << frames.size()
+              << ",\"tracked_frames\":" << tracked << ",\"degraded_frames\":" << degraded << ",\"lost_frames\":" << lost
+              << ",\"dropped_frames\":" << summary.dropped << ",\"detected_frames\":" << means.detected_frames
+              << ",\"fps\":" << std::setprecision(6) << fps << ",\"wall_s\":" << summary.wall_seconds
+              << ",\"latency_ms\":{\"median\":" << latency.median << ",\"max\":" << latency.max
+              << "},\"stage_ms\":" << stage_means_json(means) << ",\"ate_se3_rmse\":" << number_or_null(ate_se3)
+              << ",\"ate_sim3_rmse\":" << number_or_null(ate_sim3) << ",\"sim3_scale\":"
               << number_or_null(evaluation ? std::optional(evaluation->sim3.statistics.scale) : std::nullopt)
               << ",\"associated_poses\":" << (evaluation ? evaluation->pairs.size() : 0) << "}\n";
     return;
   }
-  std::cout << "sequence:  " << sequence->name() << " (" << frames.size() << " frames, calibration "
+  std::cout << "sequence:  " << sequence->name() << " (" << sequence->size() << " frames, calibration "
             << sequence->calibration_source() << ")\n"
-            << "detector:  " << args.detector << "\n"
-            << "frames:    " << tracked << " tracked, " << degraded << " degraded, " << lost << " lost\n"
-            << std::fixed << std::setprecision(1) << "speed:     " << fps << " frames/s (detection and filter)\n";
+            << "detector:  " << args.detector << ", " << schedule << (args.realtime ? ", real time" : ", offline") << "\n";
+  if (summary.interrupted) std::cout << "interrupted after " << frames.size() << " frames\n";
+  std::cout << "frames:    " << tracked << " tracked, " << degraded << " degraded, " << lost << " lost";
+  if (args.realtime) std::cout << ", " << summary.dropped << " dropped";
+  std::cout << "\n"
+            << std::fixed << std::setprecision(1) << "speed:     " << fps << " frames/s, latency median "
+            << latency.median << " ms, max " << latency.max << " ms\n"
+            << std::setprecision(2) << "stages:    ms per frame: read " << means.read << ", detect " << means.detect
+            << " (" << means.detected_frames << " frames detected), filter " << means.filter << " (map "
+            << means.map_management << ", predict " << means.prediction << ", match " << means.matching << ", ransac "
+            << means.ransac << ", update " << means.update << ")\n";
   if (evaluation) {
     std::cout << std::setprecision(4) << "ATE rmse:  " << *ate_se3 << " m after SE(3) alignment, " << *ate_sim3
               << " m after Sim(3) (scale " << evaluation->sim3.statistics.scale << ", " << evaluation->pairs.size()
@@ -165,12 +247,22 @@ void add_run_command(CLI::App& app) {
   CLI::Option* calib = cmd->add_option("--calib", args->calibration_yaml, "Calibration YAML in ORB-SLAM's layout");
   cmd->add_option("--preset", args->preset, "Calibration preset: fr1, fr2, fr3")->excludes(calib);
   cmd->add_option("--detector", args->detector, "Detector of new features: akaze, fast, orb, harris")->capture_default_str();
-  cmd->add_option("--backend", args->backend, "AKAZE backend: reference or cpu")->capture_default_str();
+  cmd->add_option("--backend", args->backend, "AKAZE backend: reference, cpu, opencl or auto")->capture_default_str();
   cmd->add_option("--threads", args->threads, "AKAZE threads (0: every core)")->capture_default_str();
   cmd->add_option("--out", args->trajectory_out, "Write the estimated trajectory (TUM format)");
   cmd->add_option("--stats", args->stats_csv, "Write per-frame statistics (CSV)");
   cmd->add_option("--plot", args->plot_png, "Write the top view and error plot (needs ground truth)");
   cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->add_option_function<std::string>(
+         "--pipeline",
+         [args](const std::string& value) { args->pipelined = value == "on"; },
+         "on: read and detect beside the filter; off: one stage after another (same results)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->default_str("on");
+  cmd->add_flag("--realtime", args->realtime, "Deliver frames at the sequence's rate and drop those the tracker misses");
+  cmd->add_option("--speed", args->playback_speed, "Real-time playback speed (2: twice as fast)")->capture_default_str();
+  cmd->add_option("--frames-in-flight", args->frames_in_flight, "Frames read ahead of the tracker")->capture_default_str();
+  cmd->add_flag("!--no-progress", args->progress, "No progress bar");
   cmd->callback([args] { run_sequence(*args); });
 }
 

@@ -16,6 +16,11 @@ struct RunArgs {
   std::string stats_csv;
   std::string plot_png;
   bool json = false;
+  bool pipelined = true;
+  bool realtime = false;
+  double playback_speed = 1.0;
+  int frames_in_flight = 4;
+  bool progress = true;  // on a terminal
 };
 
 // Runs the tracker over the sequence, writes the requested files and prints the summary (text or JSON),

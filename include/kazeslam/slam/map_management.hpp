@@ -18,6 +18,12 @@ namespace kazeslam::slam {
 struct MapOptions {
   // New features are initialised while fewer than this many were measured in the last frame (reference: ~25).
   int target_measured_features = 25;
+  // Keypoints are detected on a frame only when the frame before it measured fewer than
+  // target_measured_features + detection_margin features, so that detection can run beside the filter
+  // (the frame's own count is known only once it is tracked). Detections are used at the next frame when
+  // it still needs features; a frame that turns out to need them without having been detected takes them
+  // one frame later. A large margin detects every frame.
+  int detection_margin = 2;
   // The image is divided into grid_columns x grid_rows cells; a new feature needs a cell that holds no
   // predicted feature, and each cell receives at most one per frame.
   int grid_columns = 8;

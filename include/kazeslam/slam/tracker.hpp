@@ -148,9 +148,17 @@ class Tracker {
   explicit Tracker(const CameraIntrinsics& intrinsics, const TrackerOptions& options = {},
                    std::unique_ptr<FeatureMatcher> matcher = nullptr);
 
-  // One frame: `image` grey or BGR 8-bit of the calibration's size, `timestamp` in seconds, `detections`
-  // of this image (used for new features at the next frame's map management). Never throws for bad input:
-  // the frame is reported degraded or lost instead, and the pose is always finite.
+  // Whether the next image given to process() should be searched for keypoints (MapOptions::detection_margin).
+  // It is decided before that frame is tracked, so that a pipeline can detect while the filter runs.
+  bool wants_detections() const;
+
+  // One frame: `image` grey or BGR 8-bit of the calibration's size, `timestamp` in seconds. Never throws for
+  // bad input: the frame is reported degraded or lost instead, and the pose is always finite.
+  FrameResult process(const cv::Mat& image, double timestamp);
+  // Keypoints of the image last given to process(), for new features at the next frame's map management;
+  // must come before the next process(). Ignored when that image was unusable.
+  void add_detections(std::span<const cv::KeyPoint> detections);
+  // process() then add_detections(), for callers that detect before tracking.
   FrameResult process(const cv::Mat& image, double timestamp, std::span<const cv::KeyPoint> detections);
 
   const FilterState& state() const { return state_; }

@@ -1,0 +1,292 @@
+// The stages of the tracking pipeline (pipeline.hpp draws them): the frame loader, the real-time arrival
+// clock, the reader thread, the detection worker, and the tracking loop that both schedules share.
+#include "kazeslam/pipeline/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+#include "kazeslam/pipeline/bounded_queue.hpp"
+
+namespace kazeslam::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+struct LoadedFrame {
+  std::size_t index = 0;
+  double timestamp = 0.0;
+  cv::Mat image;
+  std::string error;
+  Clock::time_point available;  // the start of its read; its arrival in real-time mode
+  double read_ms = 0.0;
+};
+
+// When each frame reaches the tracker in real-time mode.
+class ArrivalClock {
+ public:
+  ArrivalClock(const std::vector<double>& stamps, double playback_speed, Clock::time_point start)
+      : stamps_(stamps), speed_(playback_speed), start_(start) {}
+
+  Clock::time_point arrival(std::size_t index) const {
+    const double seconds = (stamps_[index] - stamps_.front()) / speed_;
+    return start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  }
+  // A newer frame has arrived: a camera would have overwritten this one.
+  bool superseded(std::size_t index, Clock::time_point now) const {
+    return index + 1 < stamps_.size() && arrival(index + 1) <= now;
+  }
+
+ private:
+  const std::vector<double>& stamps_;
+  double speed_;
+  Clock::time_point start_;
+};
+
+// Frames in sequence order, decoded; in real-time mode frames already superseded are skipped undecoded.
+class FrameLoader {
+ public:
+  FrameLoader(io::Sequence& sequence, const ArrivalClock* clock, std::atomic<std::size_t>& dropped,
+              const std::atomic<bool>* stop)
+      : sequence_(sequence), clock_(clock), dropped_(dropped), stop_(stop) {}
+
+  std::optional<LoadedFrame> next() {
+    for (; next_index_ < sequence_.size(); ++next_index_) {
+      if (stop_ && stop_->load()) return std::nullopt;
+      const Clock::time_point now = Clock::now();
+      if (clock_ && clock_->superseded(next_index_, now)) {
+        ++dropped_;
+        continue;
+      }
+      LoadedFrame frame;
+      frame.index = next_index_++;
+      frame.timestamp = sequence_.timestamp(frame.index);
+      frame.available = now;
+      io::FrameLoad load = sequence_.try_load(frame.index, io::ImageMode::Grey);
+      frame.image = std::move(load.image);
+      frame.error = std::move(load.error);
+      frame.read_ms = ms_between(now, Clock::now());
+      return frame;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  io::Sequence& sequence_;
+  const ArrivalClock* clock_;
+  std::atomic<std::size_t>& dropped_;
+  const std::atomic<bool>* stop_;
+  std::size_t next_index_ = 0;
+};
+
+// The loader on its own thread, frames_in_flight ahead of the tracker. Closing the queue on destruction
+// releases a reader blocked on a full queue, so that leaving the tracking loop for any reason joins it.
+class ReaderThread {
+ public:
+  ReaderThread(FrameLoader& loader, std::size_t capacity)
+      : queue_(capacity), thread_([this, &loader] { read_all(loader); }) {}
+  ~ReaderThread() {
+    queue_.close();
+    thread_.join();
+  }
+  ReaderThread(const ReaderThread&) = delete;
+  ReaderThread& operator=(const ReaderThread&) = delete;
+
+  // nullopt at the end of the sequence; rethrows the reader's exception.
+  std::optional<LoadedFrame> next() {
+    std::optional<LoadedFrame> frame = queue_.pop();
+    if (!frame && error_) std::rethrow_exception(error_);
+    return frame;
+  }
+
+ private:
+  void read_all(FrameLoader& loader) {
+    try {
+      while (std::optional<LoadedFrame> frame = loader.next()) {
+        if (!queue_.push(std::move(*frame))) break;
+      }
+    } catch (...) {
+      error_ = std::current_exception();  // published to the tracker by close()'s lock
+    }
+    queue_.close();
+  }
+
+  BoundedQueue<LoadedFrame> queue_;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+struct Detection {
+  std::vector<cv::KeyPoint> keypoints;
+  double ms = 0.0;
+};
+
+Detection detect_timed(slam::Detector& detector, const cv::Mat& image) {
+  const Clock::time_point start = Clock::now();
+  Detection detection{detector.detect(image), 0.0};
+  detection.ms = ms_between(start, Clock::now());
+  return detection;
+}
+
+// Runs one detection at a time on its own thread while the caller tracks.
+class DetectionWorker {
+ public:
+  explicit DetectionWorker(slam::Detector& detector) : detector_(detector), thread_([this] { serve(); }) {}
+  ~DetectionWorker() {
+    {
+      const std::lock_guard lock(mutex_);
+      quit_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+  DetectionWorker(const DetectionWorker&) = delete;
+  DetectionWorker& operator=(const DetectionWorker&) = delete;
+
+  void submit(cv::Mat image) {
+    {
+      const std::lock_guard lock(mutex_);
+      request_ = std::move(image);
+    }
+    changed_.notify_all();
+  }
+
+  // Waits for the submitted detection; rethrows the detector's exception.
+  Detection collect() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return result_ || error_; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return *std::exchange(result_, std::nullopt);
+  }
+
+ private:
+  void serve() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      changed_.wait(lock, [&] { return quit_ || request_; });
+      if (quit_) return;
+      const cv::Mat image = *std::exchange(request_, std::nullopt);
+      lock.unlock();
+      std::optional<Detection> result;
+      std::exception_ptr error;
+      try {
+        result = detect_timed(detector_, image);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      result_ = std::move(result);
+      error_ = error;
+      changed_.notify_all();
+    }
+  }
+
+  slam::Detector& detector_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<cv::Mat> request_;
+  std::optional<Detection> result_;
+  std::exception_ptr error_;
+  bool quit_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
+
+void PipelineOptions::validate() const {
+  if (frames_in_flight < 1) throw std::invalid_argument("pipeline frames_in_flight must be at least 1");
+  if (!(std::isfinite(playback_speed) && playback_speed > 0.0)) {
+    throw std::invalid_argument("pipeline playback_speed must be finite and positive");
+  }
+}
+
+PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, slam::Tracker& tracker,
+                             const PipelineOptions& options, const FrameCallback& on_frame,
+                             const std::atomic<bool>* stop) {
+  options.validate();
+  const bool pipelined = options.schedule == Schedule::Pipelined;
+  const Clock::time_point start = Clock::now();
+  const std::optional<ArrivalClock> clock =
+      options.realtime ? std::optional<ArrivalClock>(std::in_place, sequence.timestamps(), options.playback_speed, start)
+                       : std::nullopt;
+  std::atomic<std::size_t> dropped = 0;
+  FrameLoader loader(sequence, clock ? &*clock : nullptr, dropped, stop);
+  std::optional<ReaderThread> reader;
+  std::optional<DetectionWorker> worker;
+  if (pipelined) {
+    reader.emplace(loader, options.frames_in_flight);
+    worker.emplace(detector);
+  }
+
+  // The next frame the tracker takes: in real-time mode not before it arrives, and never once superseded.
+  const auto next_frame = [&]() -> std::optional<LoadedFrame> {
+    for (;;) {
+      std::optional<LoadedFrame> frame = reader ? reader->next() : loader.next();
+      if (!frame || !clock) return frame;
+      std::this_thread::sleep_until(clock->arrival(frame->index));
+      if (!clock->superseded(frame->index, Clock::now())) {
+        frame->available = clock->arrival(frame->index);
+        return frame;
+      }
+      ++dropped;
+    }
+  };
+
+  PipelineSummary summary;
+  std::size_t last_index = 0;
+  for (;;) {
+    if (stop && stop->load()) {
+      summary.interrupted = true;
+      break;
+    }
+    std::optional<LoadedFrame> frame = next_frame();
+    if (!frame) break;
+    last_index = frame->index;
+
+    TrackedFrame out;
+    out.index = frame->index;
+    out.timestamp = frame->timestamp;
+    out.image = frame->image;
+    out.load_error = std::move(frame->error);
+    out.times.read = frame->read_ms;
+    out.detected = !frame->image.empty() && tracker.wants_detections();
+    if (out.detected && worker) worker->submit(frame->image);
+
+    const Clock::time_point track_start = Clock::now();
+    out.result = tracker.process(frame->image, frame->timestamp);
+    const Clock::time_point track_end = Clock::now();
+    out.times.track = ms_between(track_start, track_end);
+
+    if (out.detected) {
+      Detection detection = worker ? worker->collect() : detect_timed(detector, frame->image);
+      if (worker) out.times.detect_wait = ms_between(track_end, Clock::now());
+      out.detections = std::move(detection.keypoints);
+      out.times.detect = detection.ms;
+      tracker.add_detections(out.detections);
+    }
+    out.times.latency = ms_between(frame->available, Clock::now());
+    out.observations = tracker.last_observations();
+    ++summary.tracked;
+    on_frame(out);
+  }
+  if (stop && stop->load()) summary.interrupted = true;
+  // Frames reached: all of them at the end of input; up to the last one taken when interrupted.
+  summary.frames = summary.interrupted ? (summary.tracked > 0 ? last_index + 1 : 0) : sequence.size();
+  reader.reset();
+  summary.dropped = dropped.load();
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace kazeslam::pipeline
