@@ -18,7 +18,7 @@ set(KAZESLAM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
 set(KAZESLAM_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
     "Sample images installed by Debian's opencv-doc package (graf1.png, graf3.png, ...)")
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d videoio highgui)
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

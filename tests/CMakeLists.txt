@@ -1,15 +1,16 @@
 include(GoogleTest)
 
 # One test binary per module; data paths come from the CMake options so that tests skip cleanly.
+# TEST_PREFIX and PROPERTIES (LABELS, RUN_SERIAL...) apply to every test discovered in the binary.
 function(kazeslam_add_test_binary name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "TEST_PREFIX" "SOURCES;LIBRARIES;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
     KAZESLAM_SHARED_DIR="${KAZESLAM_SHARED_DIR}"
     KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main kazeslam_test_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} TEST_PREFIX "${ARG_TEST_PREFIX}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${ARG_PROPERTIES})
 endfunction()
 
 add_subdirectory(scalespace)
@@ -18,5 +19,6 @@ add_subdirectory(render)
 add_subdirectory(io)
 add_subdirectory(slam)
 add_subdirectory(pipeline)
+add_subdirectory(viz)
 add_subdirectory(install)
 add_subdirectory(cli)

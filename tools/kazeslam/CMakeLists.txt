@@ -13,6 +13,6 @@ add_executable(kazeslam
   options_cli.cpp
   timing.cpp)
 target_link_libraries(kazeslam PRIVATE kazeslam::scalespace kazeslam::eval kazeslam::io kazeslam::render kazeslam::slam
-                      kazeslam::pipeline CLI11::CLI11 opencv_imgcodecs opencv_imgproc kazeslam_warnings)
+                      kazeslam::pipeline kazeslam::viz CLI11::CLI11 opencv_imgcodecs opencv_imgproc kazeslam_warnings)
 target_compile_definitions(kazeslam PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
 install(TARGETS kazeslam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,6 +20,7 @@
 #include "kazeslam/slam/camera.hpp"
 #include "kazeslam/slam/detector.hpp"
 #include "kazeslam/slam/tracker.hpp"
+#include "kazeslam/viz/overlay.hpp"
 #include "progress_bar.hpp"
 #include "run_sequence.hpp"
 #include "timing.hpp"
@@ -152,7 +153,20 @@ void run_sequence(const RunArgs& args) {
   slam::TrackerOptions options;
   // One tick is one frame of the camera's nominal rate, as in the reference (its noise values are per frame).
   if (calibration.fps > 0.0) options.tick_seconds = 1.0 / calibration.fps;
+  options.map.detection_margin = args.detection_margin;
+  options.map.max_feature_age = args.max_feature_age;
   slam::Tracker tracker(slam::intrinsics_of(calibration), options);
+
+  std::optional<viz::OverlaySink> overlays;
+  if (!args.viz_dir.empty() || !args.viz_video.empty() || args.viz_window) {
+    viz::OverlaySinkOptions sink_options;
+    sink_options.directory = args.viz_dir;
+    sink_options.video = args.viz_video;
+    if (sequence->rate() > 0.0) sink_options.video_fps = sequence->rate();
+    sink_options.window = args.viz_window;
+    overlays.emplace(sink_options);
+    if (args.viz_window && !overlays->shows_window()) std::cerr << "kazeslam: no display (DISPLAY is unset): no window\n";
+  }
 
   eval::Trajectory trajectory;
   std::vector<FrameRecord> frames;
@@ -165,6 +179,10 @@ void run_sequence(const RunArgs& args) {
       [&](const pipeline::TrackedFrame& frame) {
         frames.push_back({frame.index, frame.result.stats, frame.detected, frame.detections.size(), frame.times});
         trajectory.push_back({frame.timestamp, frame.result.position, frame.result.orientation});
+        if (overlays && !frame.image.empty()) {
+          overlays->write(frame.index, viz::draw_tracking_overlay(frame.image, frame.detections, frame.observations,
+                                                                  frame.result.stats));
+        }
         if (progress) progress->update(frame.index + 1, frame.index + 1 - frames.size());
       },
       &g_interrupted);
@@ -237,6 +255,8 @@ void run_sequence(const RunArgs& args) {
   if (!args.trajectory_out.empty()) std::cout << "trajectory written to " << args.trajectory_out << "\n";
   if (!args.stats_csv.empty()) std::cout << "statistics written to " << args.stats_csv << "\n";
   if (evaluation && !args.plot_png.empty()) std::cout << "trajectory plot written to " << args.plot_png << "\n";
+  if (!args.viz_dir.empty()) std::cout << "overlays written to " << args.viz_dir << "\n";
+  if (!args.viz_video.empty()) std::cout << "overlay video written to " << args.viz_video << "\n";
 }
 
 void add_run_command(CLI::App& app) {
@@ -262,6 +282,17 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--realtime", args->realtime, "Deliver frames at the sequence's rate and drop those the tracker misses");
   cmd->add_option("--speed", args->playback_speed, "Real-time playback speed (2: twice as fast)")->capture_default_str();
   cmd->add_option("--frames-in-flight", args->frames_in_flight, "Frames read ahead of the tracker")->capture_default_str();
+  cmd->add_option("--detection-margin", args->detection_margin,
+                  "Detect a frame only when the one before measured fewer than 25 + this many features "
+                  "(large: every frame)")
+      ->capture_default_str();
+  cmd->add_option("--max-feature-age", args->max_feature_age,
+                  "The paper's pruning: delete features older than this many EKF cycles (0: never)")
+      ->capture_default_str();
+  cmd->add_option("--viz", args->viz_dir, "Write an overlay per frame (detections, search ellipses, RANSAC "
+                                           "inliers and rejections) as DIR/frame_NNNNNN.png");
+  cmd->add_option("--viz-video", args->viz_video, "Also write the overlays as a video (MJPG, e.g. run.avi)");
+  cmd->add_flag("--viz-window", args->viz_window, "Show the overlays live when a display is present");
   cmd->add_flag("!--no-progress", args->progress, "No progress bar");
   cmd->callback([args] { run_sequence(*args); });
 }

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "kazeslam/slam/map_management.hpp"
+
 namespace kazeslam::cli {
 
 struct RunArgs {
@@ -20,7 +22,12 @@ struct RunArgs {
   bool realtime = false;
   double playback_speed = 1.0;
   int frames_in_flight = 4;
+  int detection_margin = slam::MapOptions{}.detection_margin;
+  int max_feature_age = slam::MapOptions{}.max_feature_age;
   bool progress = true;  // on a terminal
+  std::string viz_dir;    // overlays of detections, matches and RANSAC outcomes per frame
+  std::string viz_video;
+  bool viz_window = false;
 };
 
 // Runs the tracker over the sequence, writes the requested files and prints the summary (text or JSON),

@@ -22,8 +22,8 @@ struct MapOptions {
   // target_measured_features + detection_margin features, so that detection can run beside the filter
   // (the frame's own count is known only once it is tracked). Detections are used at the next frame when
   // it still needs features; a frame that turns out to need them without having been detected takes them
-  // one frame later. A large margin detects every frame.
-  int detection_margin = 2;
+  // one frame later. A large margin detects every frame; 0 costs no measurable accuracy (docs/slam.md).
+  int detection_margin = 0;
   // The image is divided into grid_columns x grid_rows cells; a new feature needs a cell that holds no
   // predicted feature, and each cell receives at most one per frame.
   int grid_columns = 8;
