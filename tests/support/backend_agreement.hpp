@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "kazeslam/scalespace/detector.hpp"
 #include "support/keypoint_matching.hpp"
@@ -23,15 +22,6 @@ namespace kazeslam::test {
 // of the level; we allow 1e-4 of it. Keypoints: the criteria of the issue.
 constexpr double kEvolvedTolerance = 2e-5;
 constexpr double kResponseRelativeTolerance = 1e-4;
-
-// graf1.png of opencv-doc resized (area) to 640x480, or an empty image when it is absent.
-inline cv::Mat graf_640x480() {
-  const cv::Mat grey = load_grey(opencv_samples_dir() / "graf1.png");
-  if (grey.empty()) return grey;
-  cv::Mat resized;
-  cv::resize(grey, resized, cv::Size(640, 480), 0, 0, cv::INTER_AREA);
-  return resized;
-}
 
 inline void expect_levels_agree(const scalespace::Detector& tested, const scalespace::Detector& reference) {
   ASSERT_EQ(tested.plan()->level_count(), reference.plan()->level_count());

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace kazeslam::test {
 
@@ -17,6 +18,17 @@ inline std::filesystem::path opencv_samples_dir() { return KAZESLAM_OPENCV_SAMPL
 inline cv::Mat load_grey(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) return {};
   return cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+}
+
+inline std::filesystem::path graf1_path() { return opencv_samples_dir() / "graf1.png"; }
+
+// graf1.png of opencv-doc resized (area) to 640x480, or an empty image when it is absent.
+inline cv::Mat graf_640x480() {
+  const cv::Mat grey = load_grey(graf1_path());
+  if (grey.empty()) return grey;
+  cv::Mat resized;
+  cv::resize(grey, resized, cv::Size(640, 480), 0, 0, cv::INTER_AREA);
+  return resized;
 }
 
 }  // namespace kazeslam::test

@@ -1,0 +1,40 @@
+# Runs every perf test with its candidate slowed by the fraction SLOWDOWN and passes only when each test
+# that ran failed on its floor (the harness's "timing regression" message): a real regression of that
+# size would be caught. A test failing for another reason, or passing, fails this check.
+#   cmake -DPERF_TESTS=<perf_tests> -DSLOWDOWN=0.3 -DREPORT=<report.json> -P check_injected_slowdown.cmake
+set(ENV{KAZESLAM_PERF_INJECT_SLOWDOWN} ${SLOWDOWN})
+file(REMOVE ${REPORT})  # so that a crash cannot leave the last run's report to be read
+execute_process(COMMAND ${PERF_TESTS} --gtest_output=json:${REPORT} RESULT_VARIABLE exit_code)
+if(exit_code EQUAL 0)
+  message(FATAL_ERROR "perf_tests passed with a slowdown of ${SLOWDOWN} injected")
+endif()
+if(NOT EXISTS ${REPORT})
+  message(FATAL_ERROR "perf_tests wrote no report (exit code ${exit_code})")
+endif()
+
+file(READ ${REPORT} report)
+set(caught 0)
+string(JSON suite_count LENGTH "${report}" testsuites)
+math(EXPR last_suite "${suite_count} - 1")
+foreach(s RANGE ${last_suite})
+  string(JSON suite GET "${report}" testsuites ${s} name)
+  string(JSON test_count LENGTH "${report}" testsuites ${s} testsuite)
+  math(EXPR last_test "${test_count} - 1")
+  foreach(t RANGE ${last_test})
+    string(JSON test GET "${report}" testsuites ${s} testsuite ${t} name)
+    string(JSON result GET "${report}" testsuites ${s} testsuite ${t} result)
+    if(result STREQUAL "SKIPPED")
+      continue()
+    endif()
+    # Without failures the key is absent and the error variable holds the message (NOTFOUND otherwise).
+    string(JSON failures ERROR_VARIABLE no_failures GET "${report}" testsuites ${s} testsuite ${t} failures)
+    if(no_failures OR NOT failures MATCHES "timing regression")
+      message(FATAL_ERROR "${suite}.${test} did not fail on its floor with a slowdown of ${SLOWDOWN}")
+    endif()
+    math(EXPR caught "${caught} + 1")
+  endforeach()
+endforeach()
+if(caught EQUAL 0)
+  message(FATAL_ERROR "no perf test ran")
+endif()
+message(STATUS "every floor caught the slowdown of ${SLOWDOWN} (${caught} tests)")

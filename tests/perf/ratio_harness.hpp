@@ -1,0 +1,148 @@
+// Timing regression checks that hold on a noisy shared machine. A candidate and a baseline run in turn,
+// round after round in one process, and the test compares how many times faster the candidate is,
+// median(baseline) / median(candidate), with a committed floor. Whatever changes the speed of the whole
+// machine (frequency scaling, a slower host) changes both sides and cancels in the ratio; CPU time leaves
+// out the time the scheduler gives to other jobs; interleaving spreads what remains of their effect (on
+// the caches and the memory bandwidth) over both sides; the medians ignore the rounds hit hardest.
+//
+// KAZESLAM_PERF_INJECT_SLOWDOWN=f slows every candidate run by the fraction f of its own duration, so
+// that perf.injected_slowdown_is_caught can show that each floor catches a regression of that size on
+// whatever machine runs it.
+#pragma once
+
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace kazeslam::test {
+
+// What the times of a ratio count.
+enum class TimeBase {
+  // The CPU time of every thread of the process: the time the scheduler gives to other jobs does not
+  // count (on a busy 2-core machine a 3 ms run takes 3 or 7 ms of wall time, depending on whether it
+  // was preempted), and work moved to more threads counts in full, so the ratio does not depend on the
+  // thread count.
+  ProcessCpu,
+  // The CPU time of the calling thread alone: how much work a schedule leaves on the thread that runs it,
+  // such as the tracker's thread in the pipelined schedule, whatever the other threads and jobs do.
+  CallerThreadCpu,
+};
+
+// One committed ratio: what is compared, its floor and how long to measure it.
+struct RatioCheck {
+  std::string name;       // "cpu detect vs OpenCV AKAZE"
+  double floor;           // the test fails when the measured ratio is below it
+  int rounds;             // candidate-baseline pairs measured after the warm-up, at least 1
+  TimeBase time = TimeBase::ProcessCpu;
+  int warmup_rounds = 2;  // pairs run first and not counted: plans, buffers, caches, lazy initialisation
+};
+
+struct RatioMeasurement {
+  double ratio;  // median baseline / median candidate: how many times faster the candidate is
+  double candidate_median_ms;
+  double baseline_median_ms;
+};
+
+// The fraction in KAZESLAM_PERF_INJECT_SLOWDOWN, 0 when it is unset. Throws std::invalid_argument for
+// anything but a finite number >= 0, so that a typo cannot pass for a caught slowdown.
+inline double injected_slowdown() {
+  const char* text = std::getenv("KAZESLAM_PERF_INJECT_SLOWDOWN");
+  if (text == nullptr || *text == '\0') return 0.0;
+  char* end = nullptr;
+  const double fraction = std::strtod(text, &end);
+  if (*end != '\0' || !std::isfinite(fraction) || fraction < 0.0) {
+    throw std::invalid_argument(std::string("KAZESLAM_PERF_INJECT_SLOWDOWN=") + text + " (expected a fraction >= 0)");
+  }
+  return fraction;
+}
+
+// Milliseconds on the clock of the time base, from an arbitrary origin.
+inline double now_ms(TimeBase time) {
+  timespec now{};
+  clock_gettime(time == TimeBase::ProcessCpu ? CLOCK_PROCESS_CPUTIME_ID : CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
+}
+
+// The duration of one call in milliseconds, (1 + slowdown) times its own when slowdown > 0: the added
+// time spins, so that it counts on either clock and is preempted like slower code would be. The compiler
+// fences keep the call's memory effects between the two clock readings.
+template <typename Work>
+double timed_ms(Work& work, TimeBase time, double slowdown = 0.0) {
+  const double start = now_ms(time);
+  std::atomic_signal_fence(std::memory_order_seq_cst);
+  work();
+  std::atomic_signal_fence(std::memory_order_seq_cst);
+  const double own_end = now_ms(time);
+  const double slowed_end = start + (own_end - start) * (1.0 + slowdown);
+  double end = own_end;
+  while (end < slowed_end) end = now_ms(time);
+  return end - start;
+}
+
+inline double median(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  if (values.size() % 2 == 1) return *middle;
+  return 0.5 * (*middle + *std::max_element(values.begin(), middle));
+}
+
+// Runs candidate and baseline alternately, one call each per round, the warm-up rounds first.
+template <typename Candidate, typename Baseline>
+RatioMeasurement measure_ratio(const RatioCheck& check, Candidate& candidate, Baseline& baseline) {
+  if (check.rounds < 1) throw std::invalid_argument(check.name + ": rounds = " + std::to_string(check.rounds));
+  const double slowdown = injected_slowdown();
+  for (int round = 0; round < check.warmup_rounds; ++round) {
+    timed_ms(candidate, check.time, slowdown);
+    timed_ms(baseline, check.time);
+  }
+  std::vector<double> candidate_ms, baseline_ms;
+  for (int round = 0; round < check.rounds; ++round) {
+    candidate_ms.push_back(timed_ms(candidate, check.time, slowdown));
+    baseline_ms.push_back(timed_ms(baseline, check.time));
+  }
+  const double candidate_median = median(std::move(candidate_ms));
+  const double baseline_median = median(std::move(baseline_ms));
+  return {baseline_median / candidate_median, candidate_median, baseline_median};
+}
+
+inline const char* time_base_name(TimeBase time) {
+  return time == TimeBase::ProcessCpu ? "CPU time" : "the calling thread's CPU time";
+}
+
+// "cpu detect vs OpenCV AKAZE: 3.61x (floor 3.10x, candidate median 12.40 ms, baseline 44.76 ms of CPU
+// time, 31 rounds)"
+inline std::string describe(const RatioCheck& check, const RatioMeasurement& measured) {
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(2) << check.name << ": " << measured.ratio << "x (floor " << check.floor
+       << "x, candidate median " << measured.candidate_median_ms << " ms, baseline " << measured.baseline_median_ms
+       << " ms of " << time_base_name(check.time) << ", " << check.rounds << " rounds";
+  if (const double slowdown = injected_slowdown(); slowdown > 0.0) {
+    line << ", candidate slowed by " << std::setprecision(0) << 100.0 * slowdown << "% on purpose";
+  }
+  line << ")";
+  return line.str();
+}
+
+// Measures the ratio, prints its line and fails the test when the ratio is below the floor.
+template <typename Candidate, typename Baseline>
+void expect_ratio_at_least_floor(const RatioCheck& check, Candidate&& candidate, Baseline&& baseline) {
+  const RatioMeasurement measured = measure_ratio(check, candidate, baseline);
+  const std::string line = describe(check, measured);
+  std::cout << line << std::endl;
+  EXPECT_GE(measured.ratio, check.floor) << "timing regression: " << line;
+}
+
+}  // namespace kazeslam::test

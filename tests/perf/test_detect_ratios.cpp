@@ -1,0 +1,59 @@
+// How many times faster the cpu backend detects than OpenCV's AKAZE and than the reference backend, on
+// one thread each, against committed floors (docs/performance.md, "Timing regression tests").
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+
+#include "kazeslam/scalespace/detector.hpp"
+#include "perf/ratio_harness.hpp"
+#include "support/test_data.hpp"
+
+namespace kazeslam::scalespace {
+namespace {
+
+// OpenCV runs its parallel loops on a pool of its own: limited for the life of this object, then restored.
+class OpenCvThreadLimit {
+ public:
+  explicit OpenCvThreadLimit(int threads) : previous_(cv::getNumThreads()) { cv::setNumThreads(threads); }
+  ~OpenCvThreadLimit() { cv::setNumThreads(previous_); }
+  OpenCvThreadLimit(const OpenCvThreadLimit&) = delete;
+  OpenCvThreadLimit& operator=(const OpenCvThreadLimit&) = delete;
+
+ private:
+  int previous_;
+};
+
+// Both tests detect in graf1 at 640x480, the size of docs/performance.md's figures. At 320x240 the
+// reference would take 35 ms instead of 150, but the ratios were no steadier: refilling the caches the
+// baseline evicted is a larger part of the cpu backend's 3 ms there, and how long it takes depends on the
+// other jobs.
+TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
+  const cv::Mat image = test::graf_640x480();
+  KAZESLAM_SKIP_IF_MISSING(image, test::graf1_path());
+  const OpenCvThreadLimit one_opencv_thread(1);
+  Detector cpu({}, BackendKind::Cpu, 1);
+  const cv::Ptr<cv::AKAZE> akaze = cv::AKAZE::create();
+  std::vector<cv::KeyPoint> akaze_keypoints;
+  // Measured here in 64 runs: 3.27-3.87x, rising with the load: 3.3-3.5x at load 1 to 3, 3.6-3.9x at load
+  // 6 to 7.6, where OpenCV's CPU time grows from 44 to 48 ms and ours from 12.6 to 13 ms. A 30% slower cpu
+  // backend measures at most 3.87 / 1.3 = 2.98x; the floor leaves about 5% on either side.
+  test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread", 3.1, 31},
+                                    [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
+}
+
+TEST(DetectRatio, CpuAgainstReference) {
+  const cv::Mat image = test::graf_640x480();
+  KAZESLAM_SKIP_IF_MISSING(image, test::graf1_path());
+  Detector cpu({}, BackendKind::Cpu, 1);
+  Detector reference({}, BackendKind::Reference, 1);
+  // Measured here in 59 runs: 11.49-12.94x (load 1.1 to 7.6). A 30% slower cpu backend measures at most
+  // 12.94 / 1.3 = 9.95x; the floor leaves about 7% on either side.
+  test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread", 10.7, 11},
+                                    [&] { cpu.detect(image); }, [&] { reference.detect(image); });
+}
+
+}  // namespace
+}  // namespace kazeslam::scalespace

@@ -1,0 +1,48 @@
+// The cost of one EKF frame against a fixed dense floating-point workload, so that the floor follows what
+// this machine's FPU delivers today rather than an absolute time (docs/performance.md, "Timing regression
+// tests").
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <random>
+
+#include <Eigen/Core>
+
+#include "perf/ratio_harness.hpp"
+#include "support/filter_world.hpp"
+
+namespace kazeslam::slam {
+namespace {
+
+// C += A B with fixed square matrices of doubles, through the same Eigen and compiler flags as the filter,
+// whose covariance update is the same kind of dense product. The size makes it about as long as one filter
+// frame, so that both sides meet the same noise.
+class FixedMatrixProduct {
+ public:
+  static constexpr Eigen::Index kSize = 208;
+
+  void run() { product_.noalias() += left_ * right_; }
+
+ private:
+  // Entries 1 / kSize: the product grows by 1 / kSize a call, far from overflow however long the test.
+  Eigen::MatrixXd left_ = Eigen::MatrixXd::Constant(kSize, kSize, 1.0 / kSize);
+  Eigen::MatrixXd right_ = left_;
+  Eigen::MatrixXd product_ = Eigen::MatrixXd::Zero(kSize, kSize);
+};
+
+TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
+  const PinholeCamera camera = test::freiburg1_camera();
+  test::FilterWorld world = test::make_filter_world(50, false, camera);
+  std::mt19937_64 random(2);
+  std::size_t frame = 0;
+  FixedMatrixProduct product;
+  // Measured here in 49 runs: 0.88-0.96x, falling with the load: 0.92-0.96x at load 1 to 4, 0.88-0.91x at
+  // load 6 to 7.6, where the filter's CPU time grows more than the product's. A 30% slower filter measures
+  // at most 0.96 / 1.3 = 0.74x; the floor leaves about 9% on either side.
+  test::expect_ratio_at_least_floor(
+      {"1-point RANSAC filter frame, 50 inverse-depth features, vs fixed 208x208 matrix product", 0.80, 201},
+      [&] { test::predict_and_ransac_update(world, camera, ++frame, random); }, [&] { product.run(); });
+}
+
+}  // namespace
+}  // namespace kazeslam::slam

@@ -1,0 +1,71 @@
+// The tracking pipeline against its sequential schedule on the same rendered frames: the throughput it
+// gains by reading and detecting beside the filter (docs/performance.md, "Timing regression tests").
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "kazeslam/io/sequence.hpp"
+#include "kazeslam/pipeline/pipeline.hpp"
+#include "kazeslam/render/sequence.hpp"
+#include "kazeslam/slam/camera.hpp"
+#include "kazeslam/slam/detector.hpp"
+#include "perf/ratio_harness.hpp"
+
+namespace kazeslam::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RenderedSequence {
+ public:
+  // 40 sharp 640x480 frames of the built-in hand-held path.
+  RenderedSequence() : directory_(fs::temp_directory_path() / ("kazeslam_perf_pipeline_" + std::to_string(::getpid()))) {
+    render::RenderOptions options;
+    options.exposure_s = 0.0;
+    options.max_frames = 40;
+    render::render_sequence(render::procedural_trajectory(2.0, 5), {}, options, directory_);
+  }
+  ~RenderedSequence() { fs::remove_all(directory_); }
+  RenderedSequence(const RenderedSequence&) = delete;
+  RenderedSequence& operator=(const RenderedSequence&) = delete;
+
+  const fs::path& directory() const { return directory_; }
+
+ private:
+  fs::path directory_;
+};
+
+// One offline run over the whole sequence with a fresh tracker, as `kazeslam run` does.
+void track(const fs::path& directory, Schedule schedule, slam::Detector& detector) {
+  const std::unique_ptr<io::Sequence> sequence = io::open_sequence(directory);
+  slam::Tracker tracker(slam::intrinsics_of(*sequence->calibration()));
+  PipelineOptions options;
+  options.schedule = schedule;
+  run_tracking(*sequence, detector, tracker, options, [](const TrackedFrame&) {});
+}
+
+// The pipeline's purpose is to take work off the tracker's thread: reading and decoding go to the reader,
+// detection to its worker. So the ratio compares the CPU time of the thread that runs the tracker: all of
+// the work in the sequential schedule, the filter and the hand-offs in the pipelined one. A thread's CPU
+// time does not count the time other jobs hold the cores, so the ratio holds on a busy machine, where a
+// wall-time ratio of parallel work cannot (another job on the second core takes the overlap away: 0.98x
+// and 1.07x measured). The wall-time throughput is in docs/results.md (`kazeslam run --pipeline on|off`).
+// FAST keeps detection short, so that the ratio measures the overlap of reading with the filter, the
+// pipeline's own part, rather than the detector's speed.
+TEST(PipelineRatio, TrackerThreadWorkAgainstSequential) {
+  const RenderedSequence frames;
+  const std::unique_ptr<slam::Detector> detector = slam::make_detector("fast");
+  // Measured here: 2.54-2.56x in 7 runs at load 2 to 4, also with a busy loop holding a core; a 30% slower
+  // pipelined schedule measured 1.94-1.96x (at most 2.56 / 1.3 = 1.97x). The floor leaves 12% on either side.
+  test::expect_ratio_at_least_floor(
+      {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST", 2.25, 9,
+       test::TimeBase::CallerThreadCpu},
+      [&] { track(frames.directory(), Schedule::Pipelined, *detector); },
+      [&] { track(frames.directory(), Schedule::Sequential, *detector); });
+}
+
+}  // namespace
+}  // namespace kazeslam::pipeline
