@@ -2,6 +2,7 @@
 // clock, the reader thread, the detection worker, and the tracking loop that both schedules share.
 #include "kazeslam/pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -36,8 +37,8 @@ struct LoadedFrame {
 // When each frame reaches the tracker in real-time mode.
 class ArrivalClock {
  public:
-  ArrivalClock(const std::vector<double>& stamps, double playback_speed, Clock::time_point start)
-      : stamps_(stamps), speed_(playback_speed), start_(start) {}
+  ArrivalClock(const std::vector<double>& stamps, std::size_t frames, double playback_speed, Clock::time_point start)
+      : stamps_(stamps), frames_(frames), speed_(playback_speed), start_(start) {}
 
   Clock::time_point arrival(std::size_t index) const {
     const double seconds = (stamps_[index] - stamps_.front()) / speed_;
@@ -45,11 +46,12 @@ class ArrivalClock {
   }
   // A newer frame has arrived: a camera would have overwritten this one.
   bool superseded(std::size_t index, Clock::time_point now) const {
-    return index + 1 < stamps_.size() && arrival(index + 1) <= now;
+    return index + 1 < frames_ && arrival(index + 1) <= now;
   }
 
  private:
   const std::vector<double>& stamps_;
+  std::size_t frames_;
   double speed_;
   Clock::time_point start_;
 };
@@ -57,12 +59,12 @@ class ArrivalClock {
 // Frames in sequence order, decoded; in real-time mode frames already superseded are skipped undecoded.
 class FrameLoader {
  public:
-  FrameLoader(io::Sequence& sequence, const ArrivalClock* clock, std::atomic<std::size_t>& dropped,
-              const std::atomic<bool>* stop)
-      : sequence_(sequence), clock_(clock), dropped_(dropped), stop_(stop) {}
+  FrameLoader(io::Sequence& sequence, std::size_t frames, const ArrivalClock* clock,
+              std::atomic<std::size_t>& dropped, const std::atomic<bool>* stop)
+      : sequence_(sequence), frames_(frames), clock_(clock), dropped_(dropped), stop_(stop) {}
 
   std::optional<LoadedFrame> next() {
-    for (; next_index_ < sequence_.size(); ++next_index_) {
+    for (; next_index_ < frames_; ++next_index_) {
       if (stop_ && stop_->load()) return std::nullopt;
       const Clock::time_point now = Clock::now();
       if (clock_ && clock_->superseded(next_index_, now)) {
@@ -84,6 +86,7 @@ class FrameLoader {
 
  private:
   io::Sequence& sequence_;
+  std::size_t frames_;
   const ArrivalClock* clock_;
   std::atomic<std::size_t>& dropped_;
   const std::atomic<bool>* stop_;
@@ -216,12 +219,15 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
                              const std::atomic<bool>* stop) {
   options.validate();
   const bool pipelined = options.schedule == Schedule::Pipelined;
+  const std::size_t frames =
+      options.max_frames > 0 ? std::min(options.max_frames, sequence.size()) : sequence.size();
   const Clock::time_point start = Clock::now();
   const std::optional<ArrivalClock> clock =
-      options.realtime ? std::optional<ArrivalClock>(std::in_place, sequence.timestamps(), options.playback_speed, start)
-                       : std::nullopt;
+      options.realtime
+          ? std::optional<ArrivalClock>(std::in_place, sequence.timestamps(), frames, options.playback_speed, start)
+          : std::nullopt;
   std::atomic<std::size_t> dropped = 0;
-  FrameLoader loader(sequence, clock ? &*clock : nullptr, dropped, stop);
+  FrameLoader loader(sequence, frames, clock ? &*clock : nullptr, dropped, stop);
   std::optional<ReaderThread> reader;
   std::optional<DetectionWorker> worker;
   if (pipelined) {
@@ -282,7 +288,7 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
   }
   if (stop && stop->load()) summary.interrupted = true;
   // Frames reached: all of them at the end of input; up to the last one taken when interrupted.
-  summary.frames = summary.interrupted ? (summary.tracked > 0 ? last_index + 1 : 0) : sequence.size();
+  summary.frames = summary.interrupted ? (summary.tracked > 0 ? last_index + 1 : 0) : frames;
   reader.reset();
   summary.dropped = dropped.load();
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -197,6 +197,18 @@ TEST_F(PipelineTest, RealTimeModeKeepsEveryFrameWhenTheTrackerKeepsUp) {
   EXPECT_EQ(run.summary.tracked, open()->size());
 }
 
+TEST_F(PipelineTest, MaxFramesTracksOnlyTheFirstFrames) {
+  for (const bool realtime : {false, true}) {
+    PipelineOptions options = with(Schedule::Pipelined);
+    options.max_frames = 7;
+    options.realtime = realtime;
+    const Run run = track(options, 1);
+    EXPECT_EQ(run.summary.frames, 7u);
+    EXPECT_EQ(run.summary.tracked + run.summary.dropped, 7u);
+    EXPECT_EQ(run.frames.back().index, 6u) << "the last of the first 7 is never superseded by the 8th";
+  }
+}
+
 TEST(PipelineOptions, RejectsInvalidValues) {
   PipelineOptions options;
   options.frames_in_flight = 0;

@@ -138,6 +138,8 @@ void run_sequence(const RunArgs& args) {
   pipeline_options.playback_speed = args.playback_speed;
   if (args.frames_in_flight < 1) throw std::invalid_argument("--frames-in-flight must be at least 1");
   pipeline_options.frames_in_flight = static_cast<std::size_t>(args.frames_in_flight);
+  if (args.max_frames < 0) throw std::invalid_argument("--max-frames must not be negative");
+  pipeline_options.max_frames = static_cast<std::size_t>(args.max_frames);
   pipeline_options.validate();
 
   io::SequenceOptions sequence_options;
@@ -155,6 +157,8 @@ void run_sequence(const RunArgs& args) {
   if (calibration.fps > 0.0) options.tick_seconds = 1.0 / calibration.fps;
   options.map.detection_margin = args.detection_margin;
   options.map.max_feature_age = args.max_feature_age;
+  options.ransac.seed = args.seed;
+  options.ransac.inlier_threshold_px = args.ransac_threshold_px;
   slam::Tracker tracker(slam::intrinsics_of(calibration), options);
 
   std::optional<viz::OverlaySink> overlays;
@@ -172,7 +176,10 @@ void run_sequence(const RunArgs& args) {
   std::vector<FrameRecord> frames;
   frames.reserve(sequence->size());
   std::optional<ProgressBar> progress;
-  if (args.progress && !args.json) progress.emplace(sequence->size());
+  if (args.progress && !args.json) {
+    progress.emplace(pipeline_options.max_frames > 0 ? std::min(pipeline_options.max_frames, sequence->size())
+                                                     : sequence->size());
+  }
   const InterruptScope interrupt_scope;
   const pipeline::PipelineSummary summary = pipeline::run_tracking(
       *sequence, *detector, tracker, pipeline_options,
@@ -285,6 +292,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--detection-margin", args->detection_margin,
                   "Detect a frame only when the one before measured fewer than 25 + this many features "
                   "(large: every frame)")
+      ->capture_default_str();
+  cmd->add_option("--max-frames", args->max_frames, "Track only the first N frames (0: all)")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of 1-point RANSAC's hypotheses")->capture_default_str();
+  cmd->add_option("--ransac-threshold", args->ransac_threshold_px,
+                  "1-point RANSAC: reprojection distance of a low-innovation inlier, pixels")
       ->capture_default_str();
   cmd->add_option("--max-feature-age", args->max_feature_age,
                   "The paper's pruning: delete features older than this many EKF cycles (0: never)")

@@ -1,9 +1,11 @@
 // The tracker over a whole sequence, shared by `kazeslam run` and `kazeslam demo`.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "kazeslam/slam/map_management.hpp"
+#include "kazeslam/slam/ransac.hpp"
 
 namespace kazeslam::cli {
 
@@ -22,6 +24,9 @@ struct RunArgs {
   bool realtime = false;
   double playback_speed = 1.0;
   int frames_in_flight = 4;
+  int max_frames = 0;  // 0: all
+  std::uint64_t seed = slam::RansacOptions{}.seed;
+  double ransac_threshold_px = slam::RansacOptions{}.inlier_threshold_px;
   int detection_margin = slam::MapOptions{}.detection_margin;
   int max_feature_age = slam::MapOptions{}.max_feature_age;
   bool progress = true;  // on a terminal

@@ -43,6 +43,7 @@ struct PipelineOptions {
   std::size_t frames_in_flight = 4;  // decoded frames the reader may hold ahead of the tracker
   bool realtime = false;
   double playback_speed = 1.0;       // real-time mode: 2 delivers frames twice as fast as recorded
+  std::size_t max_frames = 0;        // track at most the sequence's first max_frames frames; 0: all
 
   void validate() const;  // throws std::invalid_argument naming the option
 };
@@ -70,7 +71,7 @@ struct TrackedFrame {
 };
 
 struct PipelineSummary {
-  std::size_t frames = 0;   // of the sequence that were reached (all of them unless interrupted)
+  std::size_t frames = 0;   // of the sequence that were reached (all, or max_frames, unless interrupted)
   std::size_t tracked = 0;  // given to the tracker
   std::size_t dropped = 0;  // real-time mode: superseded before the tracker took them
   double wall_seconds = 0.0;
