@@ -1,0 +1,408 @@
+#!/usr/bin/env bash
+# Regenerates docs/results.md: the paper's section 3 (Sengupta & Elanattil, Tables 1-2, Figs. 1-3) on
+# sequences rendered along the real fr1_room and fr1_360 trajectories at their real frame stamps, plus the
+# 37 real fr1_xyz frames, and the combined-runtime table of every detector.
+#
+#   bash tools/experiments.sh [--build DIR] [--out DIR] [--max-frames N] [--exposures "0.0 0.02 0.04"]
+#                             [--shared DIR] [--results FILE] [--figure-exposure E] [--timing-exposure E]
+#                             [--timing-frames N] [--timing-repeats N] [--no-build]
+#
+# Everything generated goes under --out (default BUILD/experiments), never into the repository, except the
+# report (--results, default docs/results.md) and three figure PNGs beside it in figures/ (each kept under
+# 300 KB). Renders are reused when their stamp file says they were made with the same parameters, so a
+# re-run after a code change costs only the tracking runs. Timing runs are run one after another, never
+# in parallel with each other or with a render, because the machine has only two cores.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+REPORT_PY="$ROOT/tools/experiments_report.py"
+
+# ---------------------------------------------------------------- options
+BUILD="$ROOT/build"
+OUT=""
+MAX_FRAMES=0
+EXPOSURES="0.0 0.02 0.04"
+SHARED="$ROOT/../shared"
+RESULTS="$ROOT/docs/results.md"
+FIGURE_EXPOSURE=""
+TIMING_EXPOSURE=""
+TIMING_FRAMES=300
+TIMING_REPEATS=3
+DO_BUILD=1
+SEQUENCES=(fr1_room fr1_360)
+DETECTORS=(fast orb akaze)
+# The renderer's parameters other than the exposure, passed explicitly so that the stamp file records them.
+RENDER_FIXED=(--width 640 --height 480 --preset fr1 --noise 2 --seed 1)
+
+usage() { sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+
+die() { echo "experiments.sh: error: $*" >&2; exit 1; }
+note() { echo "[$(date +%H:%M:%S)] $*" >&2; }
+
+parse_args() {
+  while (($#)); do
+    case "$1" in
+      --build) BUILD=$(realpath -m "$2"); shift 2 ;;
+      --out) OUT=$(realpath -m "$2"); shift 2 ;;
+      --max-frames) MAX_FRAMES=$2; shift 2 ;;
+      --exposures) EXPOSURES=$2; shift 2 ;;
+      --shared) SHARED=$(realpath -m "$2"); shift 2 ;;
+      --results) RESULTS=$(realpath -m "$2"); shift 2 ;;
+      --figure-exposure) FIGURE_EXPOSURE=$2; shift 2 ;;
+      --timing-exposure) TIMING_EXPOSURE=$2; shift 2 ;;
+      --timing-frames) TIMING_FRAMES=$2; shift 2 ;;
+      --timing-repeats) TIMING_REPEATS=$2; shift 2 ;;
+      --no-build) DO_BUILD=0; shift ;;
+      -h|--help) usage; exit 0 ;;
+      *) usage >&2; die "unknown option '$1'" ;;
+    esac
+  done
+  [[ -n "$OUT" ]] || OUT="$BUILD/experiments"
+  SHARED=$(realpath -m "$SHARED")
+  [[ "$MAX_FRAMES" =~ ^[0-9]+$ ]] || die "--max-frames wants a whole number, got '$MAX_FRAMES'"
+  [[ "$TIMING_FRAMES" =~ ^[1-9][0-9]*$ ]] || die "--timing-frames wants a positive number"
+  [[ "$TIMING_REPEATS" =~ ^[1-9][0-9]*$ ]] || die "--timing-repeats wants a positive number"
+
+  # Exposures are normalised to 3 decimals: they name folders and must compare equal as text.
+  local e list=()
+  for e in $EXPOSURES; do
+    [[ "$e" =~ ^[0-9]*\.?[0-9]+$ ]] || die "--exposures: '$e' is not a number of seconds"
+    list+=("$(printf '%.3f' "$e")")
+  done
+  ((${#list[@]})) || die "--exposures is empty"
+  mapfile -t EXPOSURE_LIST < <(printf '%s\n' "${list[@]}" | sort -n -u)
+  # The figures and the timing runs use a blurred render; by default the longest exposure, which the
+  # accuracy runs render anyway, so that they cost no extra render.
+  local longest=${EXPOSURE_LIST[-1]}
+  FIGURE_EXPOSURE=$(printf '%.3f' "${FIGURE_EXPOSURE:-$longest}")
+  TIMING_EXPOSURE=$(printf '%.3f' "${TIMING_EXPOSURE:-$longest}")
+  for e in "$FIGURE_EXPOSURE" "$TIMING_EXPOSURE"; do
+    printf '%s\n' "${EXPOSURE_LIST[@]}" | grep -qx "$e" || die "exposure $e (figures/timing) is not in --exposures"
+  done
+}
+
+# ---------------------------------------------------------------- inputs and tools
+trajectory_of() { echo "$SHARED/data/tum/groundtruth/$1.txt"; }
+stamps_of() { echo "$SHARED/data/tum/rgb_timestamps/$1.txt"; }
+REAL37() { echo "$SHARED/data/tum/rgbd_dataset_freiburg1_xyz_first37"; }
+
+check_inputs() {
+  [[ -d "$SHARED" ]] || die "shared data folder $SHARED not found (--shared DIR; it holds data/tum/)"
+  local seq f
+  for seq in "${SEQUENCES[@]}"; do
+    for f in "$(trajectory_of "$seq")" "$(stamps_of "$seq")"; do
+      [[ -s "$f" ]] || die "missing $f: the TUM ground truth and frame stamps of $seq come from ../shared"
+    done
+  done
+  [[ -s "$(REAL37)/rgb.txt" && -s "$(REAL37)/groundtruth.txt" ]] ||
+    die "missing the 37 real frames in $(REAL37) (rgb.txt, rgb/, groundtruth.txt)"
+  command -v python3 >/dev/null || die "python3 is needed for the tables (standard library only)"
+  [[ -f "$REPORT_PY" ]] || die "missing $REPORT_PY"
+}
+
+# Builds the kazeslam target. Another engineer may be building in the same tree: a failed build is
+# retried a few times (ninja refuses while the tree is locked), and only then reported.
+build_tool() {
+  KAZESLAM="$BUILD/tools/kazeslam/kazeslam"
+  if ((DO_BUILD)); then
+    [[ -f "$BUILD/CMakeCache.txt" ]] ||
+      die "$BUILD is not a configured build tree (cmake -S . -B $BUILD -G Ninja -DCMAKE_BUILD_TYPE=Release)"
+    local try
+    for try in 1 2 3 4 5; do
+      if cmake --build "$BUILD" -j1 --target kazeslam >"$OUT/build.log" 2>&1; then break; fi
+      ((try < 5)) || { tail -5 "$OUT/build.log" >&2; die "building kazeslam failed (log: $OUT/build.log)"; }
+      note "build failed (try $try, maybe the tree is locked by another build); retrying in 60 s"
+      sleep 60
+    done
+  fi
+  [[ -x "$KAZESLAM" ]] || die "$KAZESLAM not found: build it (cmake --build $BUILD --target kazeslam)"
+  # Runs use a copy: another engineer's rebuild of the shared tree during a long run must not change the
+  # program half-way through the experiment.
+  mkdir -p "$OUT/bin"
+  cp "$KAZESLAM" "$OUT/bin/kazeslam"
+  KAZESLAM_BUILT=$KAZESLAM
+  KAZESLAM="$OUT/bin/kazeslam"
+}
+
+# ---------------------------------------------------------------- bookkeeping
+# commands.txt: every command run, with paths relative to the repository, for the report.
+# manifest.tsv: one line per tracking run, read by experiments_report.py.
+relative() {
+  local s="$*" parent
+  parent=$(dirname "$ROOT")
+  s=${s//"$ROOT/"/}
+  s=${s//"$parent/"/"../"}
+  echo "$s"
+}
+
+log_command() {
+  local line
+  line=$(printf '%q ' "$@")
+  relative "${line% }" >>"$OUT/commands.txt"
+}
+
+load1() { cut -d' ' -f1 /proc/loadavg; }
+
+# manifest_add kind seq exposure detector backend schedule realtime repeat status prefix load error
+manifest_add() {
+  local IFS=$'\t'
+  echo "$*" | tr -d '\r' >>"$OUT/manifest.tsv"
+}
+
+# run_tracker PREFIX SEQUENCE_DIR DETECTOR BACKEND SCHEDULE REALTIME(0|1) [extra args...]
+# Writes PREFIX.json (stdout), PREFIX.err, PREFIX.traj.txt, PREFIX.stats.csv. Sets RUN_STATUS and
+# RUN_ERROR (the last line on stderr) instead of failing: a detector that errors (OpenCL without a
+# device, say) must show up in the report, not end the whole experiment.
+run_tracker() {
+  local prefix=$1 seq_dir=$2 detector=$3 backend=$4 schedule=$5 realtime=$6
+  shift 6
+  local cmd=("$KAZESLAM" run --sequence "$seq_dir" --detector "$detector" --backend "$backend"
+    --pipeline "$schedule" --out "$prefix.traj.txt" --stats "$prefix.stats.csv" --json --no-progress "$@")
+  ((realtime)) && cmd+=(--realtime)
+  log_command "${cmd[@]}"
+  RUN_LOAD=$(load1)
+  if "${cmd[@]}" >"$prefix.json" 2>"$prefix.err"; then
+    RUN_STATUS=ok RUN_ERROR=""
+  else
+    RUN_STATUS=error
+    RUN_ERROR=$(grep -v '^\s*$' "$prefix.err" | tail -1 | tr '\t' ' ')
+    [[ -n "$RUN_ERROR" ]] || RUN_ERROR="exit status without a message"
+    note "run failed: $(relative "${cmd[*]}"): $RUN_ERROR"
+  fi
+}
+
+# ---------------------------------------------------------------- rendering
+render_dir() { echo "$OUT/render/${1}_exp${2}_n${MAX_FRAMES}"; }
+
+# Renders (sequence, exposure) once. The stamp file holds the exact command and the checksums of its
+# inputs; a folder whose stamp matches is reused, any other is rendered afresh.
+render_sequence() {
+  local seq=$1 exposure=$2 dir
+  dir=$(render_dir "$seq" "$exposure")
+  local cmd=("$KAZESLAM" render --trajectory "$(trajectory_of "$seq")" --timestamps "$(stamps_of "$seq")"
+    --out "$dir" --exposure "$exposure" --max-frames "$MAX_FRAMES" "${RENDER_FIXED[@]}")
+  local stamp
+  # The program's path is left out (it is a fresh copy on every run); its arguments and inputs are in.
+  stamp=$(printf '%q ' "${cmd[@]:1}"; echo; md5sum "$(trajectory_of "$seq")" "$(stamps_of "$seq")" | cut -d' ' -f1)
+  log_command "${cmd[@]}"
+  if [[ -f "$dir/render.stamp" && "$(cat "$dir/render.stamp")" == "$stamp" && -s "$dir/rgb.txt" ]]; then
+    note "render $seq at ${exposure} s: up to date ($(relative "$dir"))"
+    return
+  fi
+  note "render $seq at ${exposure} s into $(relative "$dir")"
+  rm -rf "$dir"
+  mkdir -p "$(dirname "$dir")"
+  local start=$SECONDS
+  "${cmd[@]}" >"$dir.render.out" 2>"$dir.render.err" ||
+    die "render failed: $(tail -1 "$dir.render.err") (log: $dir.render.err)"
+  mv "$dir.render.out" "$dir/render.out"
+  mv "$dir.render.err" "$dir/render.err"
+  echo "$((SECONDS - start))" >"$dir/render.seconds"
+  echo "$stamp" >"$dir/render.stamp"
+}
+
+render_all() {
+  local seq e
+  for seq in "${SEQUENCES[@]}"; do
+    for e in "${EXPOSURE_LIST[@]}"; do render_sequence "$seq" "$e"; done
+  done
+}
+
+# A TUM folder holding the first N frames of another (rgb.txt cut, rgb/ linked): the tracker is causal
+# and deterministic, so its first N frames are those of the full run.
+truncated_sequence() {
+  local src=$1 dst=$2 frames=$3
+  rm -rf "$dst"
+  mkdir -p "$dst"
+  { grep '^#' "$src/rgb.txt" || true; grep -v '^#' "$src/rgb.txt" | head -n "$frames"; } >"$dst/rgb.txt"
+  ln -s "$src/rgb" "$dst/rgb"
+  cp "$src/groundtruth.txt" "$src/calibration.yaml" "$dst/"
+}
+
+# ---------------------------------------------------------------- accuracy (Tables 1-2, real frames)
+evaluate() {
+  local gt=$1 prefix=$2
+  shift 2
+  local cmd=("$KAZESLAM" eval "$gt" "$prefix.traj.txt" --json --rpe-sim3-scale "$@")
+  log_command "${cmd[@]}"
+  "${cmd[@]}" >"$prefix.eval.json" 2>"$prefix.eval.err" || {
+    note "eval failed for $prefix: $(tail -1 "$prefix.eval.err")"
+    rm -f "$prefix.eval.json"
+  }
+}
+
+run_accuracy() {
+  local seq e det dir prefix
+  mkdir -p "$OUT/runs"
+  for seq in "${SEQUENCES[@]}"; do
+    for e in "${EXPOSURE_LIST[@]}"; do
+      dir=$(render_dir "$seq" "$e")
+      for det in "${DETECTORS[@]}"; do
+        prefix="$OUT/runs/${seq}_exp${e}_${det}"
+        note "track $seq at $e s with $det"
+        run_tracker "$prefix" "$dir" "$det" cpu on 0
+        if [[ $RUN_STATUS == ok ]]; then
+          if [[ "$seq" == fr1_room && "$e" == "$FIGURE_EXPOSURE" && ("$det" == fast || "$det" == akaze) ]]; then
+            evaluate "$dir/groundtruth.txt" "$prefix" --plot "$prefix.plot.png"
+          else
+            evaluate "$dir/groundtruth.txt" "$prefix"
+          fi
+        fi
+        manifest_add accuracy "$seq" "$e" "$det" cpu on 0 0 "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+      done
+    done
+  done
+  # The 37 real frames: ground truth of the whole fr1_xyz run in the folder; fr1 preset from its name.
+  for det in "${DETECTORS[@]}"; do
+    prefix="$OUT/runs/real37_${det}"
+    note "track the 37 real fr1_xyz frames with $det"
+    run_tracker "$prefix" "$(REAL37)" "$det" cpu on 0
+    [[ $RUN_STATUS == ok ]] && evaluate "$(REAL37)/groundtruth.txt" "$prefix"
+    manifest_add accuracy fr1_xyz_real37 real "$det" cpu on 0 0 "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+  done
+}
+
+# ---------------------------------------------------------------- figures
+# Figs. 1-2: the eval plots of FAST and AKAZE on fr1_room. Fig. 3: the overlay of one blurred fr1_room
+# frame of the AKAZE run, chosen from its statistics (a detected frame with RANSAC rejections); the
+# overlay run stops at that frame, so only one frame's PNGs are written.
+make_figures() {
+  local figdir
+  figdir="$(dirname "$RESULTS")/figures"
+  mkdir -p "$figdir"
+  local e=$FIGURE_EXPOSURE det
+  for det in fast akaze; do
+    local plot="$OUT/runs/fr1_room_exp${e}_${det}.plot.png"
+    if [[ -f "$plot" ]]; then
+      python3 "$REPORT_PY" shrink-png "$plot" "$figdir/fr1_room_${det}_trajectory.png"
+    else
+      note "no trajectory plot for $det (run or eval failed)"
+    fi
+  done
+  local stats="$OUT/runs/fr1_room_exp${e}_akaze.stats.csv"
+  [[ -s "$stats" ]] || { note "no AKAZE statistics on fr1_room: no Fig. 3"; return; }
+  local frame
+  frame=$(python3 "$REPORT_PY" pick-frame "$stats")
+  echo "$frame" >"$OUT/fig3.frame"
+  local cut="$OUT/fig3_sequence" viz="$OUT/fig3_viz"
+  truncated_sequence "$(render_dir fr1_room "$e")" "$cut" "$((frame + 1))"
+  rm -rf "$viz"
+  note "Fig. 3: overlay of fr1_room frame $frame (AKAZE, $e s)"
+  run_tracker "$OUT/fig3" "$cut" akaze cpu on 0 --viz "$viz"
+  local png
+  png=$(printf '%s/frame_%06d.png' "$viz" "$frame")
+  if [[ $RUN_STATUS == ok && -f "$png" ]]; then
+    python3 "$REPORT_PY" shrink-png "$png" "$figdir/fr1_room_akaze_overlay.png"
+    # Keep only the chosen frame: the others are half a megabyte each and shown nowhere.
+    find "$viz" -name 'frame_*.png' ! -name "$(basename "$png")" -delete
+  else
+    note "Fig. 3 overlay run failed: $RUN_ERROR"
+  fi
+}
+
+# ---------------------------------------------------------------- combined runtime
+# Per detector configuration (fast, orb, akaze on cpu, akaze on OpenCL): TIMING_REPEATS offline runs
+# sequential and pipelined, interleaved so that a change of the machine's load hits both alike, then one
+# real-time pipelined run. A warm-up run first fills the page cache and OpenCL's kernel cache.
+run_timing() {
+  local src cut="$OUT/timing_sequence"
+  src=$(render_dir fr1_room "$TIMING_EXPOSURE")
+  truncated_sequence "$src" "$cut" "$TIMING_FRAMES"
+  mkdir -p "$OUT/timing"
+  # The OpenCL device, for the report (a failure is reported there, not fatal).
+  local first_png
+  first_png=$(find "$cut/rgb/" -name '*.png' | sort | head -1)
+  log_command "$KAZESLAM" detect "$first_png" --backend opencl --json
+  "$KAZESLAM" detect "$first_png" --backend opencl --json >"$OUT/timing/opencl_detect.json" \
+    2>"$OUT/timing/opencl_detect.err" || true
+
+  local config det backend rep schedule prefix
+  for config in fast:cpu orb:cpu akaze:cpu akaze:opencl; do
+    det=${config%%:*} backend=${config##*:}
+    note "timing $det ($backend)"
+    run_tracker "$OUT/timing/${det}_${backend}_warmup" "$cut" "$det" "$backend" on 0
+    if [[ $RUN_STATUS != ok ]]; then
+      # Reported as the error line in every row of this configuration.
+      manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" off 0 1 error \
+        "$OUT/timing/${det}_${backend}_warmup" "$RUN_LOAD" "$RUN_ERROR"
+      continue
+    fi
+    for ((rep = 1; rep <= TIMING_REPEATS; rep++)); do
+      for schedule in off on; do
+        prefix="$OUT/timing/${det}_${backend}_${schedule}_${rep}"
+        run_tracker "$prefix" "$cut" "$det" "$backend" "$schedule" 0
+        manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" "$schedule" 0 "$rep" \
+          "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+      done
+    done
+    prefix="$OUT/timing/${det}_${backend}_realtime"
+    run_tracker "$prefix" "$cut" "$det" "$backend" on 1
+    manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" on 1 1 "$RUN_STATUS" "$prefix" \
+      "$RUN_LOAD" "$RUN_ERROR"
+  done
+}
+
+# ---------------------------------------------------------------- report
+write_meta() {
+  local meta="$OUT/meta.txt"
+  {
+    echo "invocation=$INVOCATION"
+    echo "date_start=$DATE_START"
+    echo "date_end=$(date -u '+%Y-%m-%d %H:%M UTC')"
+    echo "seconds=$((SECONDS - START_SECONDS))"
+    echo "load_start=$LOAD_START"
+    echo "load_end=$(cut -d' ' -f1-3 /proc/loadavg)"
+    echo "nproc=$(nproc)"
+    echo "cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+    echo "kernel=$(uname -sr)"
+    # shellcheck disable=SC1091
+    echo "os=$(. /etc/os-release 2>/dev/null && echo "${PRETTY_NAME:-unknown}")"
+    echo "build=$(relative "$BUILD")"
+    echo "binary=$(relative "$KAZESLAM")"
+    echo "binary_source=$(relative "$KAZESLAM_BUILT")"
+    echo "build_type=$(grep -m1 '^CMAKE_BUILD_TYPE:' "$BUILD/CMakeCache.txt" 2>/dev/null | cut -d= -f2)"
+    echo "out=$(relative "$OUT")"
+    echo "root=$ROOT"
+    echo "shared=$SHARED"
+    echo "max_frames=$MAX_FRAMES"
+    echo "exposures=${EXPOSURE_LIST[*]}"
+    echo "figure_exposure=$FIGURE_EXPOSURE"
+    echo "timing_exposure=$TIMING_EXPOSURE"
+    echo "timing_frames=$TIMING_FRAMES"
+    echo "timing_repeats=$TIMING_REPEATS"
+    echo "sequences=${SEQUENCES[*]}"
+    local seq e
+    for seq in "${SEQUENCES[@]}"; do
+      for e in "${EXPOSURE_LIST[@]}"; do echo "render_${seq}_${e}=$(render_dir "$seq" "$e")"; done
+    done
+    echo "fig3_frame=$(cat "$OUT/fig3.frame" 2>/dev/null || true)"
+  } >"$meta"
+}
+
+main() {
+  INVOCATION="bash tools/experiments.sh$(printf ' %q' "$@")"
+  parse_args "$@"
+  check_inputs
+  mkdir -p "$OUT"
+  : >"$OUT/commands.txt"
+  : >"$OUT/manifest.tsv"
+  START_SECONDS=$SECONDS
+  DATE_START=$(date -u '+%Y-%m-%d %H:%M UTC')
+  LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
+  build_tool
+  note "output in $(relative "$OUT"); max frames $MAX_FRAMES; exposures ${EXPOSURE_LIST[*]} s"
+  render_all
+  run_accuracy
+  make_figures
+  run_timing
+  write_meta
+  python3 "$REPORT_PY" report --out "$OUT" --results "$RESULTS"
+  note "wrote $(relative "$RESULTS") in $((SECONDS - START_SECONDS)) s"
+  # Failed runs are in the report; an accuracy run that failed still makes the experiment a failure
+  # (a failed OpenCL timing run does not: the table says why).
+  if awk -F'\t' '$1 == "accuracy" && $9 != "ok"' "$OUT/manifest.tsv" | grep -q .; then
+    die "some tracking runs failed (see the report and $OUT/runs/*.err)"
+  fi
+}
+
+main "$@"
