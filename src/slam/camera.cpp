@@ -10,36 +10,26 @@
 
 namespace kazeslam::slam {
 
-CameraIntrinsics intrinsics_of(const io::Calibration& calibration) {
-  CameraIntrinsics intrinsics;
-  intrinsics.fx = calibration.fx;
-  intrinsics.fy = calibration.fy;
-  intrinsics.cx = calibration.cx;
-  intrinsics.cy = calibration.cy;
-  intrinsics.k1 = calibration.k1;
-  intrinsics.k2 = calibration.k2;
-  intrinsics.p1 = calibration.p1;
-  intrinsics.p2 = calibration.p2;
-  intrinsics.k3 = calibration.k3;
-  intrinsics.width = calibration.width;
-  intrinsics.height = calibration.height;
-  return intrinsics;
-}
+namespace {
 
-void CameraIntrinsics::validate() const {
-  const std::pair<const char*, double> values[] = {{"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}, {"k1", k1},
-                                                   {"k2", k2}, {"p1", p1}, {"p2", p2}, {"k3", k3}};
+void validate_intrinsics(const io::Calibration& c) {
+  const std::pair<const char*, double> values[] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"k1", c.k1},
+                                                   {"k2", c.k2}, {"p1", c.p1}, {"p2", c.p2}, {"k3", c.k3}};
   for (const auto& [name, value] : values) {
     if (!std::isfinite(value)) throw std::invalid_argument(std::string("camera intrinsics: ") + name + " is not finite");
   }
-  if (fx <= 0 || fy <= 0) throw std::invalid_argument("camera intrinsics: fx and fy must be positive");
-  if (width <= 0 || height <= 0) throw std::invalid_argument("camera intrinsics: width and height must be positive");
+  if (c.fx <= 0 || c.fy <= 0) throw std::invalid_argument("camera intrinsics: fx and fy must be positive");
+  if (c.width <= 0 || c.height <= 0) throw std::invalid_argument("camera intrinsics: width and height must be positive");
 }
 
-PinholeCamera::PinholeCamera(const CameraIntrinsics& intrinsics) : intrinsics_(intrinsics) { intrinsics_.validate(); }
+}  // namespace
+
+PinholeCamera::PinholeCamera(const io::Calibration& calibration) : calibration_(calibration) {
+  validate_intrinsics(calibration_);
+}
 
 Eigen::Vector2d PinholeCamera::distort(const Eigen::Vector2d& undistorted, Eigen::Matrix2d* jacobian) const {
-  const auto& c = intrinsics_;
+  const auto& c = calibration_;
   const double x = undistorted.x(), y = undistorted.y();
   const double r2 = x * x + y * y;
   const double radial = 1.0 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3));
@@ -79,7 +69,7 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& poi
   Eigen::Matrix2d distort_jacobian;
   const Eigen::Vector2d distorted = distort(normalised, &distort_jacobian);
   if (!(distort_jacobian.determinant() > 0.0)) return std::nullopt;
-  const auto& c = intrinsics_;
+  const auto& c = calibration_;
   if (jacobian) {
     Eigen::Matrix<double, 2, 3> d_normalised;
     d_normalised << inverse_z, 0.0, -normalised.x() * inverse_z, 0.0, inverse_z, -normalised.y() * inverse_z;
@@ -89,7 +79,7 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& poi
 }
 
 std::optional<Eigen::Vector3d> PinholeCamera::back_project(const Eigen::Vector2d& pixel, Eigen::Matrix<double, 3, 2>* jacobian) const {
-  const auto& c = intrinsics_;
+  const auto& c = calibration_;
   const Eigen::Vector2d distorted((pixel.x() - c.cx) / c.fx, (pixel.y() - c.cy) / c.fy);
   Eigen::Matrix2d undistort_jacobian;
   const std::optional<Eigen::Vector2d> normalised = undistort(distorted, &undistort_jacobian);
@@ -102,8 +92,8 @@ std::optional<Eigen::Vector3d> PinholeCamera::back_project(const Eigen::Vector2d
 }
 
 bool PinholeCamera::in_image(const Eigen::Vector2d& pixel, double margin) const {
-  return pixel.x() >= margin && pixel.y() >= margin && pixel.x() <= intrinsics_.width - 1 - margin &&
-         pixel.y() <= intrinsics_.height - 1 - margin;
+  return pixel.x() >= margin && pixel.y() >= margin && pixel.x() <= calibration_.width - 1 - margin &&
+         pixel.y() <= calibration_.height - 1 - margin;
 }
 
 }  // namespace kazeslam::slam

@@ -67,10 +67,10 @@ std::string FrameIssues::to_string() const {
   return out;
 }
 
-Tracker::Tracker(const CameraIntrinsics& intrinsics, const TrackerOptions& options, std::unique_ptr<FeatureMatcher> matcher)
-    : options_(options), camera_(intrinsics), matcher_(std::move(matcher)), random_(options.ransac.seed) {
+Tracker::Tracker(const io::Calibration& calibration, const TrackerOptions& options, std::unique_ptr<FeatureMatcher> matcher)
+    : options_(options), camera_(calibration), matcher_(std::move(matcher)), random_(options.ransac.seed) {
   options_.validate();
-  const double focal_ratio = intrinsics.fx / options_.reference_focal_px;
+  const double focal_ratio = calibration.fx / options_.reference_focal_px;
   search_eigenvalue_limit_ = options_.max_search_eigenvalue * focal_ratio * focal_ratio;
   if (!matcher_) matcher_ = std::make_unique<PatchMatcher>(camera_, options_.patches);
   reinitialise();

@@ -41,7 +41,7 @@ class RenderedSequence {
 // One offline run over the whole sequence with a fresh tracker, as `kazeslam run` does.
 void track(const fs::path& directory, Schedule schedule, slam::Detector& detector) {
   const std::unique_ptr<io::Sequence> sequence = io::open_sequence(directory);
-  slam::Tracker tracker(slam::intrinsics_of(*sequence->calibration()));
+  slam::Tracker tracker(*sequence->calibration());
   PipelineOptions options;
   options.schedule = schedule;
   run_tracking(*sequence, detector, tracker, options, [](const TrackedFrame&) {});

@@ -43,7 +43,7 @@ class PipelineTest : public ::testing::Test {
     slam::DetectorSettings settings;
     settings.threads = detector_threads;
     const std::unique_ptr<slam::Detector> akaze = slam::make_detector("akaze", settings);
-    slam::Tracker tracker(slam::intrinsics_of(*sequence->calibration()));
+    slam::Tracker tracker(*sequence->calibration());
     Run run;
     run.summary = run_tracking(*sequence, detector ? *detector : *akaze, tracker, options,
                                [&](const TrackedFrame& frame) {

@@ -20,7 +20,7 @@
 namespace kazeslam::test {
 
 // The TUM freiburg1 colour camera (reference.md section 3).
-inline slam::CameraIntrinsics freiburg1_intrinsics() { return slam::intrinsics_of(io::calibration_preset("fr1")); }
+inline io::Calibration freiburg1_calibration() { return io::calibration_preset("fr1"); }
 
 // Uniform random points in an axis-aligned box.
 inline std::vector<Eigen::Vector3d> random_points(std::size_t count, const Eigen::Vector3d& low, const Eigen::Vector3d& high,

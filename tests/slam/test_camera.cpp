@@ -16,7 +16,7 @@ using test::relative_difference;
 
 class CameraTest : public ::testing::Test {
  protected:
-  PinholeCamera camera{test::freiburg1_intrinsics()};
+  PinholeCamera camera{test::freiburg1_calibration()};
   // Normalised points over the whole image of the freiburg1 camera, corners included.
   std::vector<Eigen::Vector2d> normalised_points() const {
     std::vector<Eigen::Vector2d> points;
@@ -72,7 +72,7 @@ TEST_F(CameraTest, ProjectAndBackProjectJacobiansMatchNumeric) {
 }
 
 TEST_F(CameraTest, ProjectionAgreesWithOpenCv) {
-  const auto& c = camera.intrinsics();
+  const auto& c = camera.calibration();
   const cv::Matx33d k(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
   const cv::Vec<double, 5> distortion(c.k1, c.k2, c.p1, c.p2, c.k3);
   std::vector<cv::Point3d> object;
@@ -92,8 +92,8 @@ TEST_F(CameraTest, PointsBehindTheCameraDoNotProject) {
   EXPECT_FALSE(camera.project({0.1, 0.1, 0.0}));
 }
 
-TEST(CameraIntrinsics, InvalidValuesThrowNamingTheField) {
-  CameraIntrinsics c = test::freiburg1_intrinsics();
+TEST(PinholeCamera, InvalidIntrinsicsThrowNamingTheField) {
+  io::Calibration c = test::freiburg1_calibration();
   c.k2 = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(
       {
@@ -105,7 +105,7 @@ TEST(CameraIntrinsics, InvalidValuesThrowNamingTheField) {
         }
       },
       std::invalid_argument);
-  c = test::freiburg1_intrinsics();
+  c = test::freiburg1_calibration();
   c.width = 0;
   EXPECT_THROW(PinholeCamera{c}, std::invalid_argument);
 }

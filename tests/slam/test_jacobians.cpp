@@ -167,7 +167,7 @@ FilterState state_with_two_features() {
 }
 
 TEST(MeasurementJacobians, InverseDepthAndXyzMatchNumeric) {
-  const PinholeCamera camera(test::freiburg1_intrinsics());
+  const PinholeCamera camera(test::freiburg1_calibration());
   const FilterState state = state_with_two_features();
   for (const FeatureSlot& slot : state.features()) {
     const std::optional<MeasurementPrediction> prediction = predict_measurement(state, slot, camera, 1.0);
@@ -193,7 +193,7 @@ TEST(MeasurementJacobians, InverseDepthAndXyzMatchNumeric) {
 }
 
 TEST(InitialisationJacobians, PoseAndPixelMatchNumeric) {
-  const PinholeCamera camera(test::freiburg1_intrinsics());
+  const PinholeCamera camera(test::freiburg1_calibration());
   const CameraVector camera_state = moving_camera();
   for (const Eigen::Vector2d& pixel : {Eigen::Vector2d(100.5, 80.25), Eigen::Vector2d(320, 240), Eigen::Vector2d(600, 450)}) {
     const std::optional<NewInverseDepthFeature> feature = inverse_depth_from_pixel(camera_state, pixel, camera, 1.0);
@@ -218,7 +218,7 @@ TEST(InitialisationJacobians, PoseAndPixelMatchNumeric) {
 }
 
 TEST(InitialisationJacobians, AugmentedCovarianceEqualsDenseTransform) {
-  const PinholeCamera camera(test::freiburg1_intrinsics());
+  const PinholeCamera camera(test::freiburg1_calibration());
   FilterState state = state_with_two_features();
   std::mt19937_64 random(11);
   std::normal_distribution<double> normal;

@@ -59,7 +59,7 @@ Eigen::Vector3d plane_point(const PinholeCamera& camera, const CameraPose& pose,
 
 class PatchSearch : public ::testing::Test {
  protected:
-  PinholeCamera camera{test::freiburg1_intrinsics()};
+  PinholeCamera camera{test::freiburg1_calibration()};
   cv::Mat1f texture = plane_texture();
   CameraPose first;  // at the origin, looking along +z at the plane
   cv::Mat first_image = render(camera, first, texture);
@@ -151,7 +151,7 @@ TEST_F(PatchSearch, MatcherNeedsTextureAndAKnownFeature) {
 
 TEST_F(PatchSearch, TrackerFollowsRenderedViewsWithPatchesAndFast) {
   // The whole loop with the default matcher: FAST detections, stored patches, warped templates, ZNCC.
-  Tracker tracker(test::freiburg1_intrinsics());
+  Tracker tracker(test::freiburg1_calibration());
   const std::unique_ptr<Detector> detector = make_detector("fast");
   std::vector<Eigen::Vector3d> estimate, truth;
   std::size_t tracked = 0;

@@ -15,12 +15,12 @@ namespace {
 
 class TrackerRobustness : public ::testing::Test {
  protected:
-  CameraIntrinsics intrinsics = test::freiburg1_intrinsics();
-  PinholeCamera camera{intrinsics};
+  io::Calibration calibration = test::freiburg1_calibration();
+  PinholeCamera camera{calibration};
   std::vector<Eigen::Vector3d> points;
   test::KnownCorrespondences* correspondences = nullptr;
   std::unique_ptr<Tracker> tracker;
-  cv::Mat image = test::textured_image(intrinsics.width, intrinsics.height);
+  cv::Mat image = test::textured_image(calibration.width, calibration.height);
   std::mt19937_64 random{6};
   std::size_t frame = 0;
 
@@ -29,7 +29,7 @@ class TrackerRobustness : public ::testing::Test {
     points = test::random_points(400, Eigen::Vector3d(-3, -2, 2), Eigen::Vector3d(3, 2, 6), world);
     auto matcher = std::make_unique<test::KnownCorrespondences>();
     correspondences = matcher.get();
-    tracker = std::make_unique<Tracker>(intrinsics, TrackerOptions{}, std::move(matcher));
+    tracker = std::make_unique<Tracker>(calibration, TrackerOptions{}, std::move(matcher));
   }
 
   // The next frame of the wobbling trajectory; `stamp` defaults to its true time, `visible` = false hides
@@ -125,19 +125,19 @@ TEST_F(TrackerRobustness, NoDetectionsEverIsLostButFinite) {
 }
 
 TEST(TrackerOptions, InvalidOptionsThrowNamingThem) {
-  const CameraIntrinsics intrinsics = test::freiburg1_intrinsics();
+  const io::Calibration calibration = test::freiburg1_calibration();
   TrackerOptions options;
   options.tick_seconds = 0.0;
-  EXPECT_THROW(Tracker(intrinsics, options), std::invalid_argument);
+  EXPECT_THROW(Tracker(calibration, options), std::invalid_argument);
   options = {};
   options.ransac.confidence = 1.0;
-  EXPECT_THROW(Tracker(intrinsics, options), std::invalid_argument);
+  EXPECT_THROW(Tracker(calibration, options), std::invalid_argument);
   options = {};
   options.map.grid_columns = 0;
-  EXPECT_THROW(Tracker(intrinsics, options), std::invalid_argument);
+  EXPECT_THROW(Tracker(calibration, options), std::invalid_argument);
   options = {};
   options.process_noise.linear_acceleration_std = -1.0;
-  EXPECT_THROW(Tracker(intrinsics, options), std::invalid_argument);
+  EXPECT_THROW(Tracker(calibration, options), std::invalid_argument);
 }
 
 }  // namespace

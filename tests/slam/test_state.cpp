@@ -40,7 +40,7 @@ FilterState state_with_features(int count, const PinholeCamera& camera) {
 }
 
 TEST(FeatureIndex, IdsSurviveDeletionAndConversion) {
-  const PinholeCamera camera(test::freiburg1_intrinsics());
+  const PinholeCamera camera(test::freiburg1_calibration());
   FilterState state = state_with_features(6, camera);
   state.covariance() = random_spd(state.dimension(), 0.01, 1);
   const Eigen::MatrixXd before = state.covariance();
@@ -82,7 +82,7 @@ TEST(FeatureIndex, IdsSurviveDeletionAndConversion) {
 }
 
 TEST(Conversion, KeepsThePointTheProjectionAndItsUncertainty) {
-  const PinholeCamera camera(test::freiburg1_intrinsics());
+  const PinholeCamera camera(test::freiburg1_calibration());
   FilterState state = state_with_features(3, camera);
   state.covariance() = random_spd(state.dimension(), 1e-4, 2);
   // Move the camera so that the prediction involves parallax.
@@ -117,7 +117,7 @@ TEST(Conversion, LinearityIndexFollowsItsDefinition) {
 }
 
 TEST(EkfUpdate, SparseUpdateEqualsDenseTextbookUpdate) {
-  const PinholeCamera camera(test::freiburg1_intrinsics());
+  const PinholeCamera camera(test::freiburg1_calibration());
   FilterState state = state_with_features(5, camera);
   convert_to_xyz(state, 2);
   state.covariance() = random_spd(state.dimension(), 1e-4, 3);
@@ -157,7 +157,7 @@ TEST(EkfUpdate, SparseUpdateEqualsDenseTextbookUpdate) {
 }
 
 TEST(EkfUpdate, RefusesAnIndefiniteInnovationCovariance) {
-  const PinholeCamera camera(test::freiburg1_intrinsics());
+  const PinholeCamera camera(test::freiburg1_calibration());
   FilterState state = state_with_features(2, camera);
   const MeasurementPrediction prediction = *predict_measurement(state, state.features()[0], camera, 1.0);
   const Eigen::VectorXd mean = state.mean();

@@ -33,12 +33,12 @@ using AfterFrame = std::function<void(std::size_t frame, const Tracker& tracker,
 SyntheticRun run(const std::vector<Eigen::Vector3d>& points, const std::function<CameraPose(double)>& trajectory,
                  std::size_t frames, const TrackerOptions& options, std::uint64_t seed, const FrameHook& before = {},
                  const AfterFrame& after = {}) {
-  const CameraIntrinsics intrinsics = test::freiburg1_intrinsics();
-  const PinholeCamera camera(intrinsics);
+  const io::Calibration calibration = test::freiburg1_calibration();
+  const PinholeCamera camera(calibration);
   auto matcher = std::make_unique<test::KnownCorrespondences>();
   test::KnownCorrespondences& correspondences = *matcher;
-  Tracker tracker(intrinsics, options, std::move(matcher));
-  const cv::Mat image = test::textured_image(intrinsics.width, intrinsics.height);
+  Tracker tracker(calibration, options, std::move(matcher));
+  const cv::Mat image = test::textured_image(calibration.width, calibration.height);
   std::mt19937_64 random(seed);
   SyntheticRun out;
   for (std::size_t frame = 0; frame < frames; ++frame) {

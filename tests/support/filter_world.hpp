@@ -21,7 +21,7 @@
 namespace kazeslam::test {
 
 inline slam::PinholeCamera freiburg1_camera() {
-  return slam::PinholeCamera(slam::intrinsics_of(io::calibration_preset("fr1")));
+  return slam::PinholeCamera(io::calibration_preset("fr1"));
 }
 
 // Points 2 to 6 m in front of a camera at the origin, each the start of an inverse-depth feature (so the

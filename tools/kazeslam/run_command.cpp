@@ -159,7 +159,7 @@ void run_sequence(const RunArgs& args) {
   options.map.max_feature_age = args.max_feature_age;
   options.ransac.seed = args.seed;
   options.ransac.inlier_threshold_px = args.ransac_threshold_px;
-  slam::Tracker tracker(slam::intrinsics_of(calibration), options);
+  slam::Tracker tracker(calibration, options);
 
   std::optional<viz::OverlaySink> overlays;
   if (!args.viz_dir.empty() || !args.viz_video.empty() || args.viz_window) {

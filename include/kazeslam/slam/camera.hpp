@@ -10,36 +10,16 @@
 
 namespace kazeslam::slam {
 
-// The filter's own copy of the calibration (intrinsics_of converts an io::Calibration).
-struct CameraIntrinsics {
-  double fx = 0.0;  // focal lengths and principal point, pixels
-  double fy = 0.0;
-  double cx = 0.0;
-  double cy = 0.0;
-  double k1 = 0.0;  // OpenCV's order
-  double k2 = 0.0;
-  double p1 = 0.0;
-  double p2 = 0.0;
-  double k3 = 0.0;
-  int width = 0;  // image size, pixels
-  int height = 0;
-
-  // Throws std::invalid_argument naming the field when a value is not finite or fx, fy, width, height
-  // are not positive.
-  void validate() const;
-};
-
-// The intrinsics of a calibration (file, preset or dataset).
-CameraIntrinsics intrinsics_of(const io::Calibration& calibration);
-
-
 class PinholeCamera {
  public:
-  explicit PinholeCamera(const CameraIntrinsics& intrinsics);  // validates
+  // The calibration's intrinsics and image size (its frame rate is not the camera model's concern).
+  // Throws std::invalid_argument naming the field when a value is not finite or fx, fy, width, height
+  // are not positive.
+  explicit PinholeCamera(const io::Calibration& calibration);
 
-  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
-  int width() const { return intrinsics_.width; }
-  int height() const { return intrinsics_.height; }
+  const io::Calibration& calibration() const { return calibration_; }
+  int width() const { return calibration_.width; }
+  int height() const { return calibration_.height; }
 
   // Undistorted normalised coordinates (x/z, y/z) -> distorted ones; `jacobian` gets d distorted / d undistorted.
   Eigen::Vector2d distort(const Eigen::Vector2d& undistorted, Eigen::Matrix2d* jacobian = nullptr) const;
@@ -60,7 +40,7 @@ class PinholeCamera {
   bool in_image(const Eigen::Vector2d& pixel, double margin = 0.0) const;
 
  private:
-  CameraIntrinsics intrinsics_;
+  io::Calibration calibration_;
 };
 
 }  // namespace kazeslam::slam

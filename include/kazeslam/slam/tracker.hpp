@@ -143,9 +143,9 @@ struct FeatureObservation {
 
 class Tracker {
  public:
-  // Without a matcher, active search by patches (PatchMatcher with options.patches). Throws
-  // std::invalid_argument for invalid intrinsics or options.
-  explicit Tracker(const CameraIntrinsics& intrinsics, const TrackerOptions& options = {},
+  // The camera of `calibration` (PinholeCamera); without a matcher, active search by patches (PatchMatcher
+  // with options.patches). Throws std::invalid_argument for invalid intrinsics or options.
+  explicit Tracker(const io::Calibration& calibration, const TrackerOptions& options = {},
                    std::unique_ptr<FeatureMatcher> matcher = nullptr);
 
   // Whether the next image given to process() should be searched for keypoints (MapOptions::detection_margin).
