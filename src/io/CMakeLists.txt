@@ -11,5 +11,6 @@ kazeslam_add_module(io
     euroc_sequence.cpp
     image_folder_sequence.cpp
     video_sequence.cpp
+    image_file.cpp
   PUBLIC opencv_core kazeslam::eval
   PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)

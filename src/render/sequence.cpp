@@ -12,8 +12,8 @@
 #include <system_error>
 #include <utility>
 
-#include <opencv2/imgcodecs.hpp>
 
+#include "kazeslam/io/image_file.hpp"
 #include "kazeslam/render/camera.hpp"
 #include "kazeslam/render/renderer.hpp"
 #include "kazeslam/render/scene.hpp"
@@ -70,16 +70,6 @@ eval::Trajectory ground_truth_at(const eval::Trajectory& trajectory, const std::
   ground_truth.reserve(by_microsecond.size());
   for (const auto& [key, pose] : by_microsecond) ground_truth.push_back(pose);
   return ground_truth;
-}
-
-void write_image(const fs::path& path, const cv::Mat& image) {
-  bool written = false;
-  try {
-    written = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("cannot write image " + path.string() + ": " + e.what());
-  }
-  if (!written) throw std::runtime_error("cannot write image " + path.string());
 }
 
 void write_rgb_list(const fs::path& path, const std::vector<std::string>& names, const std::vector<double>& stamps) {
@@ -153,7 +143,7 @@ SequenceSummary render_sequence(const eval::Trajectory& trajectory, const std::v
   for (double stamp : frames) {
     const RenderedFrame frame = renderer.render(trajectory, stamp, exposure);
     names.push_back("rgb/" + format_stamp(stamp) + ".png");
-    write_image(out_dir / names.back(), frame.image);
+    io::write_image(out_dir / names.back(), frame.image);
     ++summary.frames;
     summary.subframes += frame.subframes;
     summary.max_blur_px = std::max(summary.max_blur_px, frame.blur_px);

@@ -16,8 +16,9 @@
 #include <vector>
 
 #include <opencv2/highgui.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "kazeslam/io/image_file.hpp"
 
 namespace kazeslam::viz {
 
@@ -224,16 +225,6 @@ void ensure_directory(const fs::path& directory, const std::string& what) {
   if (error) throw std::runtime_error("cannot create " + what + " " + directory.string() + ": " + error.message());
 }
 
-void write_image(const fs::path& path, const cv::Mat& image) {
-  bool written = false;
-  try {
-    written = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("cannot write overlay image " + path.string() + ": " + e.what());
-  }
-  if (!written) throw std::runtime_error("cannot write overlay image " + path.string());
-}
-
 constexpr const char* kWindowName = "kazeslam tracking";
 const int kVideoCodec = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
 
@@ -328,7 +319,7 @@ void OverlaySink::write(std::size_t frame, const cv::Mat& overlay) {
                                 " must be a BGR 8-bit image (CV_8UC3), got " +
                                 (overlay.empty() ? std::string("an empty one") : cv::typeToString(overlay.type())));
   }
-  if (!options_.directory.empty()) write_image(options_.directory / overlay_file_name(frame), overlay);
+  if (!options_.directory.empty()) io::write_image(options_.directory / overlay_file_name(frame), overlay);
   if (!options_.video.empty()) append_to_video(frame, overlay);
   if (shows_window_) {
     cv::imshow(kWindowName, overlay);

@@ -18,6 +18,7 @@
 #include "scalespace/opencl_kernel_sources.hpp"
 #include "support/backend_agreement.hpp"
 #include "support/opencl_available.hpp"
+#include "support/scoped_environment.hpp"
 #include "support/test_data.hpp"
 #include "support/test_images.hpp"
 
@@ -38,28 +39,6 @@ std::string runtime_error_of(F&& f) {
   }
   return "";
 }
-
-// Sets an environment variable for the scope of a test and restores it afterwards.
-class ScopedEnvironment {
- public:
-  ScopedEnvironment(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) previous_ = old;
-    ::setenv(name, value, 1);
-  }
-  ~ScopedEnvironment() {
-    if (previous_) {
-      ::setenv(name_, previous_->c_str(), 1);
-    } else {
-      ::unsetenv(name_);
-    }
-  }
-  ScopedEnvironment(const ScopedEnvironment&) = delete;
-  ScopedEnvironment& operator=(const ScopedEnvironment&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> previous_;
-};
 
 // A fresh directory under the test temporary directory.
 std::filesystem::path fresh_directory(const std::string& name) {
@@ -237,14 +216,14 @@ TEST(OpenClDevice, AnUnknownDeviceGivesAClearError) {
 TEST(OpenClDevice, TheEnvironmentSelectsTheDevice) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
   {
-    const ScopedEnvironment variable("KAZESLAM_OPENCL_DEVICE", "no-such-device");
+    const test::ScopedEnvironmentVariable variable("KAZESLAM_OPENCL_DEVICE", "no-such-device");
     const std::string message = runtime_error_of([] { Detector({}, BackendKind::OpenCL, 1); });
     EXPECT_NE(message.find("$KAZESLAM_OPENCL_DEVICE"), std::string::npos) << message;
     OpenClOptions explicit_device;
     explicit_device.device = "0";  // the option wins over the variable
     EXPECT_NO_THROW(Detector({}, BackendKind::OpenCL, 1, explicit_device));
   }
-  const ScopedEnvironment variable("KAZESLAM_OPENCL_DEVICE", "0");
+  const test::ScopedEnvironmentVariable variable("KAZESLAM_OPENCL_DEVICE", "0");
   EXPECT_EQ(opencl::select_device("").index, 0u);
   const std::string name = opencl::list_devices().front().name;
   EXPECT_NE(Detector({}, BackendKind::OpenCL, 1).backend_description().find(name), std::string::npos);

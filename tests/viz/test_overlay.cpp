@@ -21,6 +21,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "kazeslam/viz/overlay.hpp"
+#include "support/scoped_environment.hpp"
 
 namespace kazeslam::viz {
 namespace {
@@ -444,35 +445,9 @@ TEST_F(OverlaySinkTest, RejectsOverlaysThatAreNotBgrAndBadFrameRates) {
   EXPECT_NE(message_of<std::invalid_argument>([&] { OverlaySink bad(options); }).find("fps"), std::string::npos);
 }
 
-// Restores a variable of the environment when the test ends.
-class ScopedEnvironmentVariable {
- public:
-  ScopedEnvironmentVariable(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    if (value != nullptr) {
-      ::setenv(name, value, 1);
-    } else {
-      ::unsetenv(name);
-    }
-  }
-  ~ScopedEnvironmentVariable() {
-    if (old_) {
-      ::setenv(name_, old_->c_str(), 1);
-    } else {
-      ::unsetenv(name_);
-    }
-  }
-  ScopedEnvironmentVariable(const ScopedEnvironmentVariable&) = delete;
-  ScopedEnvironmentVariable& operator=(const ScopedEnvironmentVariable&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
-
 TEST_F(OverlaySinkTest, WindowNeedsADisplayAndIsOtherwiseSilentlyLeftOut) {
   {
-    const ScopedEnvironmentVariable no_x11("DISPLAY", "");
+    const test::ScopedEnvironmentVariable no_x11("DISPLAY", "");
     EXPECT_FALSE(display_available());
     OverlaySinkOptions options;
     options.directory = dir_;
@@ -483,12 +458,12 @@ TEST_F(OverlaySinkTest, WindowNeedsADisplayAndIsOtherwiseSilentlyLeftOut) {
     EXPECT_TRUE(fs::exists(dir_ / "frame_000000.png"));
   }
   {
-    const ScopedEnvironmentVariable x11("DISPLAY", ":0");
+    const test::ScopedEnvironmentVariable x11("DISPLAY", ":0");
     EXPECT_TRUE(display_available());
   }
   // Qt 5's X11-only highgui aborts on a Wayland display without XWayland: no window then.
-  const ScopedEnvironmentVariable no_x11("DISPLAY", nullptr);
-  const ScopedEnvironmentVariable wayland("WAYLAND_DISPLAY", "wayland-0");
+  const test::ScopedEnvironmentVariable no_x11("DISPLAY", nullptr);
+  const test::ScopedEnvironmentVariable wayland("WAYLAND_DISPLAY", "wayland-0");
   EXPECT_FALSE(display_available());
 }
 
