@@ -6,6 +6,7 @@ kazeslam_add_module(slam
     state.cpp
     propagation.cpp
     inverse_depth.cpp
+    covariance_kernels.cpp
     measurement.cpp
     feature_init.cpp
     ransac.cpp
@@ -15,4 +16,4 @@ kazeslam_add_module(slam
     detector.cpp
     tracker.cpp
   PUBLIC opencv_core Eigen3::Eigen kazeslam::scalespace kazeslam::io
-  PRIVATE opencv_imgproc opencv_features2d)
+  PRIVATE opencv_imgproc opencv_features2d hwy::hwy)

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "kazeslam/slam/inverse_depth.hpp"
+#include "slam/covariance_kernels.hpp"
 
 namespace kazeslam::slam {
 
@@ -212,16 +213,16 @@ bool ekf_update(FilterState& state, std::span<const Match> matches, double pixel
   const Eigen::LLT<Eigen::MatrixXd> llt(innovation_covariance(matches, pht, hc, pixel_variance));
   if (llt.info() != Eigen::Success) return false;
   // With S = L L^T and W = P H^T L^-T: K nu = W (L^-1 nu) and K S K^T = W W^T, a symmetric rank-2m update
-  // of which only the lower triangle is computed.
-  Eigen::MatrixXd w_transpose = pht.transpose();
-  llt.matrixL().solveInPlace(w_transpose);
+  // (the run-time dispatched kernel: it is most of the frame's arithmetic).
+  Eigen::MatrixXd w = pht;
+  llt.matrixU().solveInPlace<Eigen::OnTheRight>(w);
   Eigen::VectorXd whitened = stacked_innovation(matches);
   llt.matrixL().solveInPlace(whitened);
-  const Eigen::VectorXd increment = w_transpose.transpose() * whitened;
-  if (!increment.allFinite() || !w_transpose.allFinite()) return false;
+  const Eigen::VectorXd increment = w * whitened;
+  if (!increment.allFinite() || !w.allFinite()) return false;
   state.mean() += increment;
-  p.selfadjointView<Eigen::Lower>().rankUpdate(w_transpose.transpose(), -1.0);
-  mirror_lower_triangle(p);
+  kernels::subtract_gram(p.data(), static_cast<std::size_t>(p.rows()), static_cast<std::size_t>(p.outerStride()),
+                         w.data(), static_cast<std::size_t>(w.cols()), static_cast<std::size_t>(w.outerStride()));
   normalise_orientation(state);
   return true;
 }

@@ -36,11 +36,12 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   std::mt19937_64 random(2);
   std::size_t frame = 0;
   FixedMatrixProduct product;
-  // Measured here in 49 runs: 0.88-0.96x, falling with the load: 0.92-0.96x at load 1 to 4, 0.88-0.91x at
-  // load 6 to 7.6, where the filter's CPU time grows more than the product's. A 30% slower filter measures
-  // at most 0.96 / 1.3 = 0.74x; the floor leaves about 9% on either side.
+  // Measured here with the dispatched covariance kernel: 1.27-1.28x in 4 runs at load 3 (before it, with
+  // Eigen's SSE2 product, 0.88-0.96x in 49 runs, about 5% lower at load 6 to 7.6 than at 1 to 4). A 30%
+  // slower filter measured 1.00-1.01x (at most 1.28 / 1.3 = 0.98x, 1.03x if a quiet machine gives 5% more).
+  // The floor leaves about 9% on either side.
   test::expect_ratio_at_least_floor(
-      {"1-point RANSAC filter frame, 50 inverse-depth features, vs fixed 208x208 matrix product", 0.80, 201},
+      {"1-point RANSAC filter frame, 50 inverse-depth features, vs fixed 208x208 matrix product", 1.12, 201},
       [&] { test::predict_and_ransac_update(world, camera, ++frame, random); }, [&] { product.run(); });
 }
 

@@ -1,0 +1,89 @@
+// Highway's foreach_target compiles this file once per instruction set; HWY_DYNAMIC_DISPATCH picks one.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "slam/covariance_kernels.cpp"
+#include <hwy/foreach_target.h>  // must come before highway.h
+
+#include <algorithm>
+
+#include <hwy/highway.h>
+
+#include "slam/covariance_kernels.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace kazeslam::slam::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Column blocks of four: per measurement column r, two vectors of W's rows i.. and four broadcasts of
+// W(j0..j0+3, r) feed eight independent multiply-adds, so that the loop is bound by arithmetic rather
+// than by loads. Rows below the diagonal block are all computed; the few entries of the block above the
+// diagonal are overwritten by the mirroring at the end.
+void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {
+  const hn::ScalableTag<double> d;
+  const std::size_t lanes = hn::Lanes(d);
+  constexpr std::size_t kColumns = 4;
+  const auto scalar_entry = [&](std::size_t i, std::size_t j) {
+    double sum = 0.0;
+    for (std::size_t r = 0; r < k; ++r) sum += w[i + r * ldw] * w[j + r * ldw];
+    p[i + j * ldp] -= sum;
+  };
+
+  std::size_t j0 = 0;
+  for (; j0 + kColumns <= n; j0 += kColumns) {
+    double* column0 = p + j0 * ldp;
+    double* column1 = column0 + ldp;
+    double* column2 = column1 + ldp;
+    double* column3 = column2 + ldp;
+    std::size_t i = j0;
+    for (; i + 2 * lanes <= n; i += 2 * lanes) {
+      auto a0 = hn::Zero(d), a1 = hn::Zero(d), a2 = hn::Zero(d), a3 = hn::Zero(d);
+      auto b0 = hn::Zero(d), b1 = hn::Zero(d), b2 = hn::Zero(d), b3 = hn::Zero(d);
+      for (std::size_t r = 0; r < k; ++r) {
+        const double* wr = w + r * ldw;
+        const auto upper = hn::LoadU(d, wr + i);
+        const auto lower = hn::LoadU(d, wr + i + lanes);
+        const auto w0 = hn::Set(d, wr[j0]), w1 = hn::Set(d, wr[j0 + 1]);
+        const auto w2 = hn::Set(d, wr[j0 + 2]), w3 = hn::Set(d, wr[j0 + 3]);
+        a0 = hn::MulAdd(upper, w0, a0);
+        b0 = hn::MulAdd(lower, w0, b0);
+        a1 = hn::MulAdd(upper, w1, a1);
+        b1 = hn::MulAdd(lower, w1, b1);
+        a2 = hn::MulAdd(upper, w2, a2);
+        b2 = hn::MulAdd(lower, w2, b2);
+        a3 = hn::MulAdd(upper, w3, a3);
+        b3 = hn::MulAdd(lower, w3, b3);
+      }
+      hn::StoreU(hn::Sub(hn::LoadU(d, column0 + i), a0), d, column0 + i);
+      hn::StoreU(hn::Sub(hn::LoadU(d, column0 + i + lanes), b0), d, column0 + i + lanes);
+      hn::StoreU(hn::Sub(hn::LoadU(d, column1 + i), a1), d, column1 + i);
+      hn::StoreU(hn::Sub(hn::LoadU(d, column1 + i + lanes), b1), d, column1 + i + lanes);
+      hn::StoreU(hn::Sub(hn::LoadU(d, column2 + i), a2), d, column2 + i);
+      hn::StoreU(hn::Sub(hn::LoadU(d, column2 + i + lanes), b2), d, column2 + i + lanes);
+      hn::StoreU(hn::Sub(hn::LoadU(d, column3 + i), a3), d, column3 + i);
+      hn::StoreU(hn::Sub(hn::LoadU(d, column3 + i + lanes), b3), d, column3 + i + lanes);
+    }
+    for (; i < n; ++i) {
+      for (std::size_t c = 0; c < kColumns; ++c) scalar_entry(i, j0 + c);
+    }
+  }
+  for (std::size_t j = j0; j < n; ++j) {
+    for (std::size_t i = j; i < n; ++i) scalar_entry(i, j);
+  }
+  for (std::size_t j = 1; j < n; ++j) {
+    for (std::size_t i = 0; i < j; ++i) p[i + j * ldp] = p[j + i * ldp];
+  }
+}
+
+}  // namespace kazeslam::slam::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace kazeslam::slam::kernels {
+
+HWY_EXPORT(SubtractGram);
+
+void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {
+  HWY_DYNAMIC_DISPATCH(SubtractGram)(p, n, ldp, w, k, ldw);
+}
+
+}  // namespace kazeslam::slam::kernels
+#endif

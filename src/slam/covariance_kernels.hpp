@@ -1,0 +1,15 @@
+// The covariance update's dominant product, P -= W W^T (O(n^2 k) for the n x n covariance and the k
+// whitened measurement columns), as a SIMD kernel dispatched at run time to the CPU's widest instruction
+// set. Eigen's own product runs at the width the whole project is compiled for (SSE2 by default, whose
+// fixed-size types every consumer shares), and its kernel cannot be compiled twice in one program.
+#pragma once
+
+#include <cstddef>
+
+namespace kazeslam::slam::kernels {
+
+// P -= W W^T for the n x n column-major `p` (leading dimension ldp) and the n x k column-major `w`
+// (leading dimension ldw). Computes the lower triangle and mirrors it, so that P stays exactly symmetric.
+void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw);
+
+}  // namespace kazeslam::slam::kernels
