@@ -4,15 +4,23 @@
 # 37 real fr1_xyz frames, and the combined-runtime table of every detector.
 #
 #   bash tools/experiments.sh [--build DIR] [--out DIR] [--max-frames N] [--exposures "0.0 0.02 0.04"]
-#                             [--shared DIR] [--results FILE] [--figure-exposure E] [--timing-exposure E]
-#                             [--timing-frames N] [--timing-repeats N] [--no-build]
+#                             [--seeds "1 2 3 4 5"] [--shared DIR] [--results FILE] [--figure-exposure E]
+#                             [--timing-exposure E] [--timing-frames N] [--timing-repeats N] [--no-build]
+#
+# Every accuracy run (each sequence, exposure and detector, and the 37 real frames) is repeated once per
+# --seeds value with `kazeslam run --seed N` (the seed of 1-point RANSAC's hypotheses, which alone moves
+# the ATE by a factor of several): the report compares the detectors' distributions over the seeds, not
+# single runs. The renders do not depend on that seed and are made once.
 #
 # Everything generated goes under --out (default BUILD/experiments), never into the repository, except the
 # report (--results, default docs/results.md) and three figure PNGs beside it in figures/ (each kept under
 # 300 KB). Renders are reused when their stamp file says they were made with the same parameters, so a
 # re-run after a code change costs only the tracking runs. Timing runs are run one after another, never
 # in parallel with each other or with a render, because the machine has only two cores.
-set -euo pipefail
+set -Eeuo pipefail
+# set -e ends the script silently: say where (a pipe cut short by `head` or `grep -q` is such a failure
+# under pipefail, so the script avoids those).
+trap 'echo "experiments.sh: error: a command failed with status $? at line $LINENO" >&2' ERR
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 REPORT_PY="$ROOT/tools/experiments_report.py"
@@ -22,6 +30,7 @@ BUILD="$ROOT/build"
 OUT=""
 MAX_FRAMES=0
 EXPOSURES="0.0 0.02 0.04"
+SEEDS="1 2 3 4 5"
 SHARED="$ROOT/../shared"
 RESULTS="$ROOT/docs/results.md"
 FIGURE_EXPOSURE=""
@@ -34,10 +43,17 @@ DETECTORS=(fast orb akaze)
 # The renderer's parameters other than the exposure, passed explicitly so that the stamp file records them.
 RENDER_FIXED=(--width 640 --height 480 --preset fr1 --noise 2 --seed 1)
 
-usage() { sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 die() { echo "experiments.sh: error: $*" >&2; exit 1; }
 note() { echo "[$(date +%H:%M:%S)] $*" >&2; }
+# in_list WORD ITEMS...: whether WORD is one of ITEMS.
+in_list() {
+  local word=$1 item
+  shift
+  for item in "$@"; do [[ "$item" == "$word" ]] && return 0; done
+  return 1
+}
 
 parse_args() {
   while (($#)); do
@@ -46,6 +62,7 @@ parse_args() {
       --out) OUT=$(realpath -m "$2"); shift 2 ;;
       --max-frames) MAX_FRAMES=$2; shift 2 ;;
       --exposures) EXPOSURES=$2; shift 2 ;;
+      --seeds) SEEDS=$2; shift 2 ;;
       --shared) SHARED=$(realpath -m "$2"); shift 2 ;;
       --results) RESULTS=$(realpath -m "$2"); shift 2 ;;
       --figure-exposure) FIGURE_EXPOSURE=$2; shift 2 ;;
@@ -71,13 +88,22 @@ parse_args() {
   done
   ((${#list[@]})) || die "--exposures is empty"
   mapfile -t EXPOSURE_LIST < <(printf '%s\n' "${list[@]}" | sort -n -u)
+  # RANSAC seeds: whole numbers, each once, in the order given.
+  local s
+  SEED_LIST=()
+  for s in $SEEDS; do
+    [[ "$s" =~ ^[0-9]+$ ]] || die "--seeds: '$s' is not a whole number"
+    s=$((10#$s))
+    in_list "$s" "${SEED_LIST[@]}" || SEED_LIST+=("$s")
+  done
+  ((${#SEED_LIST[@]})) || die "--seeds is empty"
   # The figures and the timing runs use a blurred render; by default the longest exposure, which the
   # accuracy runs render anyway, so that they cost no extra render.
   local longest=${EXPOSURE_LIST[-1]}
   FIGURE_EXPOSURE=$(printf '%.3f' "${FIGURE_EXPOSURE:-$longest}")
   TIMING_EXPOSURE=$(printf '%.3f' "${TIMING_EXPOSURE:-$longest}")
   for e in "$FIGURE_EXPOSURE" "$TIMING_EXPOSURE"; do
-    printf '%s\n' "${EXPOSURE_LIST[@]}" | grep -qx "$e" || die "exposure $e (figures/timing) is not in --exposures"
+    in_list "$e" "${EXPOSURE_LIST[@]}" || die "exposure $e (figures/timing) is not in --exposures"
   done
 }
 
@@ -143,7 +169,7 @@ log_command() {
 
 load1() { cut -d' ' -f1 /proc/loadavg; }
 
-# manifest_add kind seq exposure detector backend schedule realtime repeat status prefix load error
+# manifest_add kind seq exposure detector backend schedule realtime repeat seed status prefix load error
 manifest_add() {
   local IFS=$'\t'
   echo "$*" | tr -d '\r' >>"$OUT/manifest.tsv"
@@ -208,17 +234,6 @@ render_all() {
   done
 }
 
-# A TUM folder holding the first N frames of another (rgb.txt cut, rgb/ linked): the tracker is causal
-# and deterministic, so its first N frames are those of the full run.
-truncated_sequence() {
-  local src=$1 dst=$2 frames=$3
-  rm -rf "$dst"
-  mkdir -p "$dst"
-  { grep '^#' "$src/rgb.txt" || true; grep -v '^#' "$src/rgb.txt" | head -n "$frames"; } >"$dst/rgb.txt"
-  ln -s "$src/rgb" "$dst/rgb"
-  cp "$src/groundtruth.txt" "$src/calibration.yaml" "$dst/"
-}
-
 # ---------------------------------------------------------------- accuracy (Tables 1-2, real frames)
 evaluate() {
   local gt=$1 prefix=$2
@@ -232,63 +247,69 @@ evaluate() {
 }
 
 run_accuracy() {
-  local seq e det dir prefix
+  local seq e det dir prefix seed
+  # Every run is made afresh: stale files of an earlier experiment (other seeds) must not linger beside.
+  rm -rf "$OUT/runs"
   mkdir -p "$OUT/runs"
   for seq in "${SEQUENCES[@]}"; do
     for e in "${EXPOSURE_LIST[@]}"; do
       dir=$(render_dir "$seq" "$e")
       for det in "${DETECTORS[@]}"; do
-        prefix="$OUT/runs/${seq}_exp${e}_${det}"
-        note "track $seq at $e s with $det"
-        run_tracker "$prefix" "$dir" "$det" cpu on 0
-        if [[ $RUN_STATUS == ok ]]; then
-          if [[ "$seq" == fr1_room && "$e" == "$FIGURE_EXPOSURE" && ("$det" == fast || "$det" == akaze) ]]; then
-            evaluate "$dir/groundtruth.txt" "$prefix" --plot "$prefix.plot.png"
-          else
-            evaluate "$dir/groundtruth.txt" "$prefix"
-          fi
-        fi
-        manifest_add accuracy "$seq" "$e" "$det" cpu on 0 0 "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+        for seed in "${SEED_LIST[@]}"; do
+          prefix="$OUT/runs/${seq}_exp${e}_${det}_seed${seed}"
+          note "track $seq at $e s with $det, seed $seed"
+          run_tracker "$prefix" "$dir" "$det" cpu on 0 --seed "$seed"
+          [[ $RUN_STATUS == ok ]] && evaluate "$dir/groundtruth.txt" "$prefix"
+          manifest_add accuracy "$seq" "$e" "$det" cpu on 0 0 "$seed" "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+        done
       done
     done
   done
   # The 37 real frames: ground truth of the whole fr1_xyz run in the folder; fr1 preset from its name.
   for det in "${DETECTORS[@]}"; do
-    prefix="$OUT/runs/real37_${det}"
-    note "track the 37 real fr1_xyz frames with $det"
-    run_tracker "$prefix" "$(REAL37)" "$det" cpu on 0
-    [[ $RUN_STATUS == ok ]] && evaluate "$(REAL37)/groundtruth.txt" "$prefix"
-    manifest_add accuracy fr1_xyz_real37 real "$det" cpu on 0 0 "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+    for seed in "${SEED_LIST[@]}"; do
+      prefix="$OUT/runs/real37_${det}_seed${seed}"
+      note "track the 37 real fr1_xyz frames with $det, seed $seed"
+      run_tracker "$prefix" "$(REAL37)" "$det" cpu on 0 --seed "$seed"
+      [[ $RUN_STATUS == ok ]] && evaluate "$(REAL37)/groundtruth.txt" "$prefix"
+      manifest_add accuracy fr1_xyz_real37 real "$det" cpu on 0 0 "$seed" "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+    done
   done
 }
 
 # ---------------------------------------------------------------- figures
-# Figs. 1-2: the eval plots of FAST and AKAZE on fr1_room. Fig. 3: the overlay of one blurred fr1_room
-# frame of the AKAZE run, chosen from its statistics (a detected frame with RANSAC rejections); the
-# overlay run stops at that frame, so only one frame's PNGs are written.
+# Figs. 1-2: the eval plots of FAST and AKAZE on fr1_room, each of the detector's median run over the seeds
+# (the run whose Sim(3) RMSE is the median: the run the tables show), plotted by evaluating that run again
+# with --plot. Fig. 3: the overlay of one blurred fr1_room frame of AKAZE's median run, chosen from its
+# statistics (a detected frame with RANSAC rejections); the overlay run uses that run's seed and stops at
+# that frame (--max-frames), and only that frame's PNG is kept.
 make_figures() {
   local figdir
   figdir="$(dirname "$RESULTS")/figures"
   mkdir -p "$figdir"
-  local e=$FIGURE_EXPOSURE det
+  local e=$FIGURE_EXPOSURE det seed prefix
   for det in fast akaze; do
-    local plot="$OUT/runs/fr1_room_exp${e}_${det}.plot.png"
-    if [[ -f "$plot" ]]; then
-      python3 "$REPORT_PY" shrink-png "$plot" "$figdir/fr1_room_${det}_trajectory.png"
+    seed=$(python3 "$REPORT_PY" median-seed "$OUT" fr1_room "$e" "$det")
+    echo "$seed" >"$OUT/fig_${det}.seed"
+    prefix="$OUT/runs/fr1_room_exp${e}_${det}_seed${seed}"
+    [[ -n "$seed" ]] && evaluate "$(render_dir fr1_room "$e")/groundtruth.txt" "$prefix" --plot "$prefix.plot.png"
+    if [[ -n "$seed" && -f "$prefix.plot.png" ]]; then
+      python3 "$REPORT_PY" shrink-png "$prefix.plot.png" "$figdir/fr1_room_${det}_trajectory.png"
     else
-      note "no trajectory plot for $det (run or eval failed)"
+      note "no trajectory plot for $det (runs or evals failed)"
     fi
   done
-  local stats="$OUT/runs/fr1_room_exp${e}_akaze.stats.csv"
-  [[ -s "$stats" ]] || { note "no AKAZE statistics on fr1_room: no Fig. 3"; return; }
+  seed=$(cat "$OUT/fig_akaze.seed")
+  local stats="$OUT/runs/fr1_room_exp${e}_akaze_seed${seed}.stats.csv"
+  [[ -n "$seed" && -s "$stats" ]] || { note "no AKAZE statistics on fr1_room: no Fig. 3"; return; }
   local frame
   frame=$(python3 "$REPORT_PY" pick-frame "$stats")
   echo "$frame" >"$OUT/fig3.frame"
-  local cut="$OUT/fig3_sequence" viz="$OUT/fig3_viz"
-  truncated_sequence "$(render_dir fr1_room "$e")" "$cut" "$((frame + 1))"
+  local viz="$OUT/fig3_viz"
   rm -rf "$viz"
-  note "Fig. 3: overlay of fr1_room frame $frame (AKAZE, $e s)"
-  run_tracker "$OUT/fig3" "$cut" akaze cpu on 0 --viz "$viz"
+  note "Fig. 3: overlay of fr1_room frame $frame (AKAZE, $e s, seed $seed)"
+  run_tracker "$OUT/fig3" "$(render_dir fr1_room "$e")" akaze cpu on 0 --seed "$seed" \
+    --max-frames "$((frame + 1))" --viz "$viz"
   local png
   png=$(printf '%s/frame_%06d.png' "$viz" "$frame")
   if [[ $RUN_STATUS == ok && -f "$png" ]]; then
@@ -301,17 +322,18 @@ make_figures() {
 }
 
 # ---------------------------------------------------------------- combined runtime
-# Per detector configuration (fast, orb, akaze on cpu, akaze on OpenCL): TIMING_REPEATS offline runs
+# Per detector configuration (fast, orb, akaze on cpu, akaze on OpenCL), on the first TIMING_FRAMES frames
+# of the timing render (--max-frames) with the default RANSAC seed: TIMING_REPEATS offline runs
 # sequential and pipelined, interleaved so that a change of the machine's load hits both alike, then one
 # real-time pipelined run. A warm-up run first fills the page cache and OpenCL's kernel cache.
 run_timing() {
-  local src cut="$OUT/timing_sequence"
+  local src
   src=$(render_dir fr1_room "$TIMING_EXPOSURE")
-  truncated_sequence "$src" "$cut" "$TIMING_FRAMES"
+  rm -rf "$OUT/timing"
   mkdir -p "$OUT/timing"
-  # The OpenCL device, for the report (a failure is reported there, not fatal).
+  # The OpenCL device, for the report (a failure is reported there, not fatal), on the first frame.
   local first_png
-  first_png=$(find "$cut/rgb/" -name '*.png' | sort | head -1)
+  first_png="$src/$(awk '!/^#/ && NF >= 2 { print $2; exit }' "$src/rgb.txt")"
   log_command "$KAZESLAM" detect "$first_png" --backend opencl --json
   "$KAZESLAM" detect "$first_png" --backend opencl --json >"$OUT/timing/opencl_detect.json" \
     2>"$OUT/timing/opencl_detect.err" || true
@@ -320,24 +342,24 @@ run_timing() {
   for config in fast:cpu orb:cpu akaze:cpu akaze:opencl; do
     det=${config%%:*} backend=${config##*:}
     note "timing $det ($backend)"
-    run_tracker "$OUT/timing/${det}_${backend}_warmup" "$cut" "$det" "$backend" on 0
+    run_tracker "$OUT/timing/${det}_${backend}_warmup" "$src" "$det" "$backend" on 0 --max-frames "$TIMING_FRAMES"
     if [[ $RUN_STATUS != ok ]]; then
       # Reported as the error line in every row of this configuration.
-      manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" off 0 1 error \
+      manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" off 0 1 1 error \
         "$OUT/timing/${det}_${backend}_warmup" "$RUN_LOAD" "$RUN_ERROR"
       continue
     fi
     for ((rep = 1; rep <= TIMING_REPEATS; rep++)); do
       for schedule in off on; do
         prefix="$OUT/timing/${det}_${backend}_${schedule}_${rep}"
-        run_tracker "$prefix" "$cut" "$det" "$backend" "$schedule" 0
-        manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" "$schedule" 0 "$rep" \
+        run_tracker "$prefix" "$src" "$det" "$backend" "$schedule" 0 --max-frames "$TIMING_FRAMES"
+        manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" "$schedule" 0 "$rep" 1 \
           "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
       done
     done
     prefix="$OUT/timing/${det}_${backend}_realtime"
-    run_tracker "$prefix" "$cut" "$det" "$backend" on 1
-    manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" on 1 1 "$RUN_STATUS" "$prefix" \
+    run_tracker "$prefix" "$src" "$det" "$backend" on 1 --max-frames "$TIMING_FRAMES"
+    manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" on 1 1 1 "$RUN_STATUS" "$prefix" \
       "$RUN_LOAD" "$RUN_ERROR"
   done
 }
@@ -366,6 +388,7 @@ write_meta() {
     echo "shared=$SHARED"
     echo "max_frames=$MAX_FRAMES"
     echo "exposures=${EXPOSURE_LIST[*]}"
+    echo "seeds=${SEED_LIST[*]}"
     echo "figure_exposure=$FIGURE_EXPOSURE"
     echo "timing_exposure=$TIMING_EXPOSURE"
     echo "timing_frames=$TIMING_FRAMES"
@@ -376,6 +399,8 @@ write_meta() {
       for e in "${EXPOSURE_LIST[@]}"; do echo "render_${seq}_${e}=$(render_dir "$seq" "$e")"; done
     done
     echo "fig3_frame=$(cat "$OUT/fig3.frame" 2>/dev/null || true)"
+    echo "fig_fast_seed=$(cat "$OUT/fig_fast.seed" 2>/dev/null || true)"
+    echo "fig_akaze_seed=$(cat "$OUT/fig_akaze.seed" 2>/dev/null || true)"
   } >"$meta"
 }
 
@@ -390,7 +415,8 @@ main() {
   DATE_START=$(date -u '+%Y-%m-%d %H:%M UTC')
   LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
   build_tool
-  note "output in $(relative "$OUT"); max frames $MAX_FRAMES; exposures ${EXPOSURE_LIST[*]} s"
+  rm -f "$OUT/fig3.frame" "$OUT/fig_fast.seed" "$OUT/fig_akaze.seed"
+  note "output in $(relative "$OUT"); max frames $MAX_FRAMES; exposures ${EXPOSURE_LIST[*]} s; seeds ${SEED_LIST[*]}"
   render_all
   run_accuracy
   make_figures
@@ -400,7 +426,7 @@ main() {
   note "wrote $(relative "$RESULTS") in $((SECONDS - START_SECONDS)) s"
   # Failed runs are in the report; an accuracy run that failed still makes the experiment a failure
   # (a failed OpenCL timing run does not: the table says why).
-  if awk -F'\t' '$1 == "accuracy" && $9 != "ok"' "$OUT/manifest.tsv" | grep -q .; then
+  if awk -F'\t' '$1 == "accuracy" && $10 != "ok" { bad = 1 } END { exit !bad }' "$OUT/manifest.tsv"; then
     die "some tracking runs failed (see the report and $OUT/runs/*.err)"
   fi
 }

@@ -3,6 +3,7 @@
 
     experiments_report.py report --out OUT --results docs/results.md
     experiments_report.py pick-frame STATS.csv          # the Fig. 3 frame of an AKAZE run
+    experiments_report.py median-seed OUT SEQ EXPOSURE DETECTOR   # seed of the median run of a cell
     experiments_report.py shrink-png SRC.png DST.png    # copy, palette-quantised when over 300 KB
 
 The numbers all come from the files that experiments.sh leaves under OUT (manifest.tsv, meta.txt, the
@@ -11,11 +12,13 @@ runs' JSON and statistics, the renders' logs); the verdicts are computed from th
 
 import argparse
 import csv
+import itertools
 import json
 import math
 import os
 import re
 import shutil
+import statistics
 import struct
 import sys
 import zlib
@@ -23,9 +26,11 @@ import zlib
 DETECTOR_NAMES = {"fast": "FAST", "orb": "ORB", "akaze": "AKAZE"}
 STATS = [("rmse", "RMSE"), ("mean", "Mean"), ("median", "Median"), ("std", "Standard deviation"),
          ("min", "Min. error"), ("max", "Max. error")]
-# A difference of ATE RMSE smaller than this (relative) is not called a win: each cell is one run on one
-# rendered scene, and docs/slam.md found such differences within what one run's randomness moves.
-TIE_PERCENT = 10.0
+# The verdicts' rule: AKAZE is better or worse than another detector in a cell only when the two-sided
+# Mann-Whitney U test of their ATE RMSEs over the RANSAC seeds gives p below ALPHA (exact up to
+# ENUMERATE_LIMIT splits of the pooled runs: 252 for 5 seeds against 5).
+ALPHA = 0.05
+ENUMERATE_LIMIT = 200_000
 PNG_LIMIT = 300_000
 
 
@@ -182,8 +187,8 @@ def read_meta(out):
 
 
 def read_manifest(out):
-    fields = ["kind", "seq", "exposure", "detector", "backend", "schedule", "realtime", "repeat", "status",
-              "prefix", "load", "error"]
+    fields = ["kind", "seq", "exposure", "detector", "backend", "schedule", "realtime", "repeat", "seed",
+              "status", "prefix", "load", "error"]
     runs = []
     with open(os.path.join(out, "manifest.tsv")) as f:
         for line in f:
@@ -194,6 +199,14 @@ def read_manifest(out):
             run["eval"] = load_json(run["prefix"] + ".eval.json")
             runs.append(run)
     return runs
+
+
+def median_run(runs):
+    """The run whose Sim(3) ATE RMSE is the median of the evaluated runs (the lower of the two middle ones
+    when their number is even); None when no run was evaluated."""
+    done = sorted((r for r in runs if r.get("eval") and r["eval"].get("sim3")),
+                  key=lambda r: (r["eval"]["sim3"]["rmse"], int(r["seed"] or 0)))
+    return done[(len(done) - 1) // 2] if done else None
 
 
 def read_tum(path):
@@ -241,6 +254,119 @@ def render_info(directory):
     return info
 
 
+# ------------------------------------------------------------------ statistics over the seeds
+
+def midranks(values):
+    """Ranks 1..N of the values, ties sharing the mean of their ranks."""
+    order = sorted(range(len(values)), key=lambda i: values[i])
+    ranks = [0.0] * len(values)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and values[order[j + 1]] == values[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            ranks[order[k]] = (i + j) / 2.0 + 1.0
+        i = j + 1
+    return ranks
+
+
+def mann_whitney(a, b):
+    """Two-sided Mann-Whitney U test of the samples a and b (here: the RMSEs of two detectors' runs).
+
+    Returns (lower, p): lower is the number of pairs (x from a, y from b) with x < y, a tie counting one
+    half; p is the two-sided p-value. Under the null hypothesis (both samples from one distribution) every
+    split of the n + m pooled values into a group of n and a group of m is equally likely: p is the share
+    of the C(n + m, n) splits whose rank sum lies at least as far from its expectation as the observed one
+    (exact, ties by midranks), counted by enumeration up to ENUMERATE_LIMIT splits and by the normal
+    approximation with the tie correction beyond."""
+    n, m = len(a), len(b)
+    if not n or not m:
+        return None, None
+    lower = sum(1.0 if x < y else 0.5 if x == y else 0.0 for x in a for y in b)
+    ranks = midranks(list(a) + list(b))
+    total_n = n + m
+    centre = n * (total_n + 1) / 2.0
+    observed = abs(sum(ranks[:n]) - centre)
+    splits = math.comb(total_n, n)
+    if splits <= ENUMERATE_LIMIT:
+        hits = sum(1 for chosen in itertools.combinations(ranks, n) if abs(sum(chosen) - centre) >= observed - 1e-9)
+        return lower, hits / splits
+    counts = {}
+    for r in ranks:
+        counts[r] = counts.get(r, 0) + 1
+    tie_term = sum(t ** 3 - t for t in counts.values()) / (total_n * (total_n - 1))
+    variance = n * m / 12.0 * (total_n + 1 - tie_term)
+    if variance <= 0:
+        return lower, 1.0
+    return lower, min(1.0, math.erfc(observed / math.sqrt(variance) / math.sqrt(2.0)))
+
+
+def u_distribution(n, m):
+    """Number of orderings of n + m distinct values giving each U = 0 .. n*m (pairs with the first
+    sample's value lower): f(n, m, u) = f(n - 1, m, u - m) + f(n, m - 1, u)."""
+    table = {}
+    for i in range(n + 1):
+        for j in range(m + 1):
+            if i == 0 or j == 0:
+                table[i, j] = [1] + [0] * (i * j)
+                continue
+            counts = [0] * (i * j + 1)
+            for u, c in enumerate(table[i - 1, j]):
+                counts[u + j] += c
+            for u, c in enumerate(table[i, j - 1]):
+                counts[u] += c
+            table[i, j] = counts
+    return table[n, m]
+
+
+def critical_pairs(n, m):
+    """The largest k for which 'lower in at most k (or at least n*m - k) of the n*m pairs' has a two-sided
+    exact p below ALPHA, without ties; -1 when no outcome can reach it. Also the smallest possible p."""
+    counts = u_distribution(n, m)
+    total = sum(counts)
+    k, cumulative = -1, 0
+    for u in range(n * m // 2 + 1):
+        cumulative += counts[u]
+        if 2 * cumulative / total < ALPHA:
+            k = u
+        else:
+            break
+    return k, min(1.0, 2 * counts[0] / total)
+
+
+def median(values):
+    return statistics.median(values) if values else None
+
+
+def spread_cell(values, digits=4):
+    """'median [min-max]' of a list of RMSEs."""
+    if not values:
+        return "-"
+    return f"{median(values):.{digits}f} [{min(values):.{digits}f}-{max(values):.{digits}f}]"
+
+
+def p_text(p):
+    return "p < 0.001" if p < 0.001 else f"p = {p:.3f}"
+
+
+def rel_pct(akaze, other):
+    """AKAZE's median relative to the other's, in percent of the other's (negative: AKAZE's is lower)."""
+    return (akaze - other) / other * 100.0 if other else 0.0
+
+
+def signed_pct(value):
+    text = f"{value:+.0f}%"
+    return "0%" if text in ("+0%", "-0%") else text
+
+
+def join_words(items, empty="none"):
+    items = list(items)
+    if not items:
+        return empty
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
 # ------------------------------------------------------------------ formatting
 
 def ms_label(exposure):
@@ -249,17 +375,6 @@ def ms_label(exposure):
 
 def metres(value):
     return "-" if value is None else f"{value:.4f}"
-
-
-def pct_lower(other, akaze):
-    """How much lower AKAZE's error is than the other detector's, in percent of the other's (the paper's
-    "20-25 % decrease"); negative when AKAZE's is higher."""
-    return (other - akaze) / other * 100.0 if other else 0.0
-
-
-def signed_pct(value):
-    text = f"{value:+.0f}%"
-    return "0%" if text in ("+0%", "-0%") else text
 
 
 def frames_cell(run):
@@ -296,6 +411,7 @@ class Report:
         self.runs = read_manifest(out)
         self.exposures = self.meta["exposures"].split()
         self.sequences = self.meta["sequences"].split()
+        self.seeds = self.meta.get("seeds", "1").split()
         self.figdir = os.path.join(os.path.dirname(results), "figures")
         self.renders = {}
         for seq in self.sequences:
@@ -305,11 +421,56 @@ class Report:
                     self.renders[(seq, e)] = render_info(path)
         self.lines = []
 
-    def acc(self, seq, exposure, detector):
-        for run in self.runs:
-            if run["kind"] == "accuracy" and (run["seq"], run["exposure"], run["detector"]) == (seq, exposure, detector):
-                return run
-        return None
+    def cell(self, seq, exposure, detector):
+        """The accuracy runs of one (sequence, exposure, detector) cell, one per seed, in seed order."""
+        return [run for run in self.runs if run["kind"] == "accuracy" and
+                (run["seq"], run["exposure"], run["detector"]) == (seq, exposure, detector)]
+
+    @staticmethod
+    def rmses(runs, alignment):
+        return [v for v in (rmse(r, alignment) for r in runs) if v is not None]
+
+    def compare(self, akaze_runs, other_runs, alignment="sim3"):
+        """The stated rule: AKAZE better / worse than the other only when the two-sided exact Mann-Whitney
+        U test of their RMSEs over the seeds gives p < ALPHA, the side being that of the lower median."""
+        a, o = self.rmses(akaze_runs, alignment), self.rmses(other_runs, alignment)
+        if not a or not o:
+            return None
+        lower, p = mann_whitney(a, o)
+        ma, mo = median(a), median(o)
+        if p < ALPHA and ma < mo:
+            verdict = "better"
+        elif p < ALPHA and ma > mo:
+            verdict = "worse"
+        else:
+            verdict = "none"
+        return {"verdict": verdict, "p": p, "lower": lower, "pairs": len(a) * len(o), "akaze": a, "other": o,
+                "rel": rel_pct(ma, mo)}
+
+    @staticmethod
+    def verdict_word(c, name):
+        if c["verdict"] == "better":
+            return f"**AKAZE better than {name}**"
+        if c["verdict"] == "worse":
+            return f"**AKAZE worse than {name}**"
+        return "no significant difference"
+
+    @staticmethod
+    def verdict_cell(c):
+        if not c:
+            return "-"
+        word = {"better": "**better**", "worse": "**worse**", "none": "n.s."}[c["verdict"]]
+        return f"{word} {signed_pct(c['rel'])}, {p_text(c['p'])}"
+
+    def comparisons(self, alignment="sim3"):
+        """[(seq, exposure, other, comparison)] over the rendered cells."""
+        out = []
+        for seq in self.sequences:
+            for e in self.exposures:
+                for other in ("fast", "orb"):
+                    out.append((seq, e, other, self.compare(self.cell(seq, e, "akaze"), self.cell(seq, e, other),
+                                                            alignment)))
+        return out
 
     def emit(self, *text):
         self.lines.extend(text)
@@ -354,13 +515,17 @@ class Report:
             self.emit("  This is a shortened run, sized to the shared machine's time; the script's defaults "
                       "(`--max-frames 0`, exposures 0, 20, 40 ms) run the full sequences and are for a later, longer run.")
         self.emit(
+            f"- Seeds: every accuracy run (each sequence, exposure and detector, and the 37 real frames) was made "
+            f"{len(self.seeds)} times, with `kazeslam run --seed S` for S = {', '.join(self.seeds)} (the seed of "
+            f"1-point RANSAC's hypotheses; the images are the same), and the verdicts compare the {len(self.seeds)} "
+            f"runs of one detector with those of another, not single runs.",
             f"- Machine: `nproc` {m['nproc']}, {m['cpu']}; {m['os']}, {m['kernel']}; build `{m['build']}` "
             f"({m['build_type'] or 'unknown build type'}). Load average (1, 5, 15 min) {m['load_start']} at the start "
             f"and {m['load_end']} at the end.",
             f"- Program: `{m['binary']}`, a copy of `{m['binary_source']}` taken at the start (so that a rebuild of the "
             "shared build tree during the run cannot change it half-way).",
             "- **The machine is a shared 2-core VM**: other engineers' builds and runs shared it, so every timing "
-            "here is indicative only (the accuracy numbers are not affected: the runs are deterministic).",
+            "here is indicative only (the accuracy numbers are not affected: a run is deterministic for a given seed).",
             f"- Generated data: `{m['out']}/` (renders, trajectories, per-frame statistics, eval JSON, logs); "
             "only this page and the PNGs in `docs/figures/` are in the repository.",
             "",
@@ -378,7 +543,7 @@ class Report:
                              "reused" if info["render_s"] is None else f"{info['render_s']} s"])
         self.emit("Rendered sequences (640x480, fr1 camera with its distortion, 30 Hz real stamps):", "",
                   table(["sequence", "exposure", "frames", "duration [s]", "path [m]", "rotation mean / peak [deg/s]",
-                         "sub-frames mean / longest blur", "render time"], rows), "")
+                         "sub-frames mean / longest blur", "render time (when made)"], rows), "")
         with open(os.path.join(self.out, "commands.txt")) as f:
             commands = f.read().strip()
         self.emit("<details><summary>Every command the script ran (paths relative to the repository)</summary>", "",
@@ -402,54 +567,226 @@ class Report:
         )
 
     def verdicts(self):
+        seeds = self.seeds
+        n = len(seeds)
+        k, min_p = critical_pairs(n, n)
+        comps = self.comparisons("sim3")
+        tests = [c for c in comps if c[3]]
         self.emit("## Does AKAZE beat FAST and ORB?", "")
-        self.emit(f"Percentages are how much lower AKAZE's ATE RMSE (Sim(3)) is than the other detector's, "
-                  f"relative to the other's (the paper's measure: 24% lower than FAST on fr1_room, 5% lower than "
-                  f"ORB on fr1_360). Each cell is one deterministic run on one rendered scene; differences under "
-                  f"{TIE_PERCENT:g}% are called a tie, since docs/slam.md saw such differences move with "
-                  f"small changes of a run.", "")
+        # How much the seed alone moves one cell.
+        factors = []
+        for seq in self.sequences:
+            for e in self.exposures:
+                for det in ("fast", "orb", "akaze"):
+                    v = self.rmses(self.cell(seq, e, det), "sim3")
+                    if len(v) > 1 and min(v) > 0:
+                        factors.append((max(v) / min(v), seq, e, det, v))
+        spread = ""
+        if factors:
+            widest = max(factors)
+            spread = (f" Yet the seed alone moves a detector's Sim(3) ATE RMSE within one cell (max / min over "
+                      f"the seeds) by a factor of {median([f[0] for f in factors]):.1f} in the median of the "
+                      f"{len(factors)} cells, and by up to {widest[0]:.1f} ({DETECTOR_NAMES[widest[3]]} on "
+                      f"{widest[1]} at {ms_label(widest[2])}: {spread_cell(widest[4])} m): one run per cell "
+                      f"cannot rank the detectors.")
+        rule = (f"**Method.** Every (sequence, exposure, detector) cell was tracked {n} times, with `kazeslam run "
+                f"--seed S` for S = {', '.join(seeds)} (the seed of 1-point RANSAC's hypotheses); the images, the "
+                f"detector and every other setting are the same.{spread} Each cell is therefore given as the "
+                f"median Sim(3) RMSE over its seeds and the range [min-max]; a run that lost track keeps its place "
+                f"in its cell, with its large error (losing track is an outcome of the detector too).")
+        self.emit(rule, "")
+        rule = (f"**The rule.** AKAZE is called "
+                f"**better** (or **worse**) than FAST or ORB in a cell only when a two-sided Mann-Whitney U test "
+                f"of its {n} RMSEs against the other detector's {n} gives p < {ALPHA:g}, the side being that of "
+                f"the lower median; otherwise the cell reads **no significant difference** (n.s.). The runs are "
+                f"not paired by seed: seed S draws different hypotheses from different detectors' features, so "
+                f"two detectors' runs are two independent samples. The p-value is exact: if the detector made "
+                f"no difference, each of the C({2 * n}, {n}) = {math.comb(2 * n, n)} ways to split the "
+                f"{2 * n} RMSEs into two groups of {n} would be equally likely, and p is the share of the splits "
+                f"at least as lopsided as the observed one.")
+        if k >= 0:
+            rule += (f" A reader can check it by hand: p < {ALPHA:g} exactly when AKAZE's RMSE is the lower in at "
+                     f"most {k} or at least {n * n - k} of the {n * n} (AKAZE run, other run) pairs; the smallest "
+                     f"possible p is {min_p:.3f}.")
+        else:
+            rule += (f" With {n} runs per cell the smallest possible p is {min_p:.3f}, so **no difference can be "
+                     f"significant**: more seeds are needed.")
+        self.emit(rule, "")
+        rule = ""
+        if tests:
+            rule += (f"With {len(tests)} such tests (AKAZE vs FAST and vs ORB in {len(tests) // 2} cells), about "
+                     f"{ALPHA * len(tests):.1f} would come out significant by chance alone if the detector made no "
+                     f"difference at all, so one significant cell on its own is weak evidence; a consistent "
+                     f"pattern is what counts.")
+        rule += (" " if rule else "") + ("Percentages are AKAZE's median relative to the other's median (negative: AKAZE's error is "
+                 "lower; the paper reports 24% lower than FAST on fr1_room and 5% lower than ORB on fr1_360).")
+        self.emit(rule, "")
+        if not tests:
+            self.emit("No cell has results for both detectors: nothing to compare.", "")
+            return
+
+        def where(items):
+            return join_words(f"{DETECTOR_NAMES[o]} on {s} at {ms_label(e)}" for s, e, o, _ in items)
+
+        better = [c for c in tests if c[3]["verdict"] == "better"]
+        worse = [c for c in tests if c[3]["verdict"] == "worse"]
+        none = len(tests) - len(better) - len(worse)
+        if not better and not worse:
+            answer = (f"**Answer: no.** In none of the {len(tests)} comparisons is AKAZE's Sim(3) error significantly "
+                      f"different from FAST's or ORB's: the gaps between the detectors' medians are within the "
+                      f"spread that the RANSAC seed alone produces.")
+        elif not better:
+            answer = (f"**Answer: no.** AKAZE is significantly better in none of the {len(tests)} comparisons; it is "
+                      f"significantly worse in {len(worse)} (against {where(worse)}), and not significantly "
+                      f"different in the other {none}.")
+        elif not worse:
+            answer = (f"**Answer: only in part.** AKAZE is significantly better in {len(better)} of the {len(tests)} "
+                      f"comparisons (against {where(better)}), never significantly worse, and not significantly "
+                      f"different in the other {none}.")
+        else:
+            answer = (f"**Answer: mixed.** AKAZE is significantly better in {len(better)} of the {len(tests)} comparisons "
+                      f"(against {where(better)}), significantly worse in {len(worse)} (against {where(worse)}), "
+                      f"and not significantly different in the other {none}.")
+        if better or worse:
+            answer += (f" That is {len(better) + len(worse)} significant results of {len(tests)}, where chance alone "
+                       f"would give about {ALPHA * len(tests):.1f}.")
+        # The paper's two claims, cell by cell.
+        claims = []
+        for seq, other, paper in (("fr1_room", "fast", "lower than FAST's on fr1_room (by 24% there)"),
+                                  ("fr1_360", "orb", "lower than ORB's on fr1_360 (by 5% there)")):
+            mine = [(e, c) for s, e, o, c in tests if s == seq and o == other]
+            if not mine:
+                continue
+            wins = [ms_label(e) for e, c in mine if c["verdict"] == "better"]
+            text = f"the paper's finding that AKAZE's error is {paper} is significant here "
+            if len(wins) == len(mine):
+                text += "at every exposure"
+            elif wins:
+                text += f"only at {join_words(wins)}"
+            else:
+                text += "at no exposure"
+            text += " (" + "; ".join(f"{ms_label(e)}: {'better' if c['verdict'] == 'better' else 'worse' if c['verdict'] == 'worse' else 'n.s.'} {signed_pct(c['rel'])}" for e, c in mine) + ")"
+            claims.append(text)
+        if claims:
+            answer += " In particular, " + "; ".join(claims) + "."
+        self.emit(answer, "")
+
         for seq in self.sequences:
             for other in ("fast", "orb"):
                 self.emit(self.verdict_line(seq, other))
         self.emit("")
+        self.emit(self.exposure_paragraph(tests), "")
+        se3 = [c for c in self.comparisons("se3") if c[3]]
+        if se3:
+            b = [c for c in se3 if c[3]["verdict"] == "better"]
+            w = [c for c in se3 if c[3]["verdict"] == "worse"]
+            self.emit(f"After SE(3) alignment, which mostly measures the arbitrary unit of the map (see above), "
+                      f"the same rule finds AKAZE better in {len(b)}" + (f" ({where(b)})" if b else "") +
+                      f", worse in {len(w)}" + (f" ({where(w)})" if w else "") +
+                      f" and not significantly different in {len(se3) - len(b) - len(w)} of the {len(se3)} "
+                      f"comparisons (last two columns of the summary).", "")
+        self.emit(self.ranking_line(), "")
+
         rows = []
         for seq in self.sequences:
             for e in self.exposures:
                 row = [seq, ms_label(e)]
-                values = {}
                 for det in ("fast", "orb", "akaze"):
-                    run = self.acc(seq, e, det)
-                    v = rmse(run, "sim3")
-                    values[det] = v
-                    if v is None:
-                        row.append("failed" if run else "-")
-                    else:
-                        lost = run["run"]["lost_frames"]
-                        row.append(metres(v) + (f" (lost {lost})" if lost else ""))
-                se3 = {det: rmse(self.acc(seq, e, det), "se3") for det in ("fast", "orb", "akaze")}
-                for vals in (values, se3):
+                    runs = self.cell(seq, e, det)
+                    values = self.rmses(runs, "sim3")
+                    lost = sum(1 for r in runs if r["run"] and r["run"]["lost_frames"])
+                    text = spread_cell(values) if values else ("failed" if runs else "-")
+                    if len(values) < len(runs):
+                        text += f" ({len(runs) - len(values)} failed)"
+                    row.append(text + (f" ({lost} lost track)" if lost else ""))
+                for alignment in ("sim3", "se3"):
                     for other in ("fast", "orb"):
-                        if vals[other] is not None and vals["akaze"] is not None:
-                            row.append(signed_pct(pct_lower(vals[other], vals['akaze'])))
-                        else:
-                            row.append("-")
+                        row.append(self.verdict_cell(self.compare(self.cell(seq, e, "akaze"), self.cell(seq, e, other),
+                                                                  alignment)))
                 rows.append(row)
-        self.emit(self.ranking_line(), "")
-        spread = self.spread_line()
-        if spread:
-            self.emit(spread, "")
-        self.emit("Summary, ATE RMSE after Sim(3) alignment [m], and AKAZE's error relative to the others' after "
-                  "Sim(3) and after SE(3) alignment (a positive percentage: AKAZE's error is lower):", "",
+        self.emit(f"Summary: Sim(3) ATE RMSE [m] over the {n} seeds, median [min-max], and the rule's verdict for "
+                  f"AKAZE against FAST and ORB with AKAZE's median relative to the other's and the test's p, "
+                  f"after Sim(3) and (last two columns) after SE(3) alignment:", "",
                   table(["sequence", "exposure", "FAST", "ORB", "AKAZE", "AKAZE vs FAST", "AKAZE vs ORB",
                          "SE(3): AKAZE vs FAST", "SE(3): AKAZE vs ORB"], rows), "")
+        rows = []
+        for seq in self.sequences:
+            for e in self.exposures:
+                for det in ("fast", "orb", "akaze"):
+                    runs = self.cell(seq, e, det)
+                    by_seed = {r["seed"]: r for r in runs}
+                    row = [seq, ms_label(e), DETECTOR_NAMES[det]]
+                    for s in seeds:
+                        r = by_seed.get(s)
+                        v = rmse(r, "sim3")
+                        row.append("-" if v is None else metres(v) + (" (L)" if r["run"]["lost_frames"] else ""))
+                    values = self.rmses(runs, "sim3")
+                    row.append(metres(median(values)) if values else "-")
+                    row.append(f"{max(values) / min(values):.1f}" if values and min(values) > 0 else "-")
+                    rows.append(row)
+        self.emit(f"Sim(3) ATE RMSE [m] of every run, by seed ((L): the run lost track; max / min: how much the "
+                  f"seed alone moves the cell):", "",
+                  table(["sequence", "exposure", "detector"] + [f"seed {s}" for s in seeds] + ["median", "max / min"],
+                        rows), "")
+
+    def exposure_paragraph(self, tests):
+        """How the verdicts move with the exposure (the blur): a table of the verdicts and the medians' gaps
+        per exposure, and where the significant results lie."""
+        columns = [(s, o) for s in self.sequences for o in ("fast", "orb")]
+        rows, net, wins_at, losses_at, quiet, highers = [], {}, [], [], [], []
+        for e in self.exposures:
+            mine = {(s, o): c for s, x, o, c in tests if x == e}
+            b = sum(c["verdict"] == "better" for c in mine.values())
+            w = sum(c["verdict"] == "worse" for c in mine.values())
+            higher = sum(c["rel"] > 0 for c in mine.values())
+            highers.append((e, higher, len(mine)))
+            net[e] = b - w
+            if b:
+                wins_at.append(ms_label(e))
+            if w:
+                losses_at.append(ms_label(e))
+            if mine and not b and not w:
+                quiet.append(ms_label(e))
+            rows.append([ms_label(e), b, w, len(mine) - b - w, f"{higher} of {len(mine)}"] +
+                        [signed_pct(mine[k]["rel"]) if k in mine else "-" for k in columns])
+        n_wins = sum(c["verdict"] == "better" for *_, c in tests)
+        n_losses = sum(c["verdict"] == "worse" for *_, c in tests)
+
+        def placed(count, what, at):
+            if not count:
+                return f"AKAZE has no significant {what} at any exposure"
+            return f"AKAZE's {count} significant {what}{'es' if count > 1 and what == 'loss' else 's' if count > 1 else ''} " \
+                   f"{'are' if count > 1 else 'is'} at {join_words(at)}"
+
+        text = f"**With the exposure.** {placed(n_wins, 'win', wins_at)}; {placed(n_losses, 'loss', losses_at)}"
+        text += (f"; at {join_words(quiet)} no difference is significant." if quiet else ".")
+        if len(self.exposures) >= 2:
+            first, last = self.exposures[0], self.exposures[-1]
+            if net[last] > net[first]:
+                text += (f" Counted as significant wins minus losses, AKAZE fares better against FAST and ORB at "
+                         f"{ms_label(last)} than without blur ({net[first]:+d} at {ms_label(first)}, "
+                         f"{net[last]:+d} at {ms_label(last)}).")
+            elif net[last] < net[first]:
+                text += (f" Counted as significant wins minus losses, AKAZE fares worse against FAST and ORB at "
+                         f"{ms_label(last)} than at {ms_label(first)} ({net[first]:+d}, then {net[last]:+d}): "
+                         f"the data do not show AKAZE gaining on the others as the blur grows.")
+            else:
+                text += (f" Counted as significant wins minus losses, AKAZE does as well against FAST and ORB at "
+                         f"{ms_label(last)} as at {ms_label(first)} ({net[first]:+d}): no trend with the blur.")
+        header = ["exposure", "AKAZE better", "AKAZE worse", "n.s.", "AKAZE's median the higher"] + \
+                 [f"AKAZE vs {DETECTOR_NAMES[o]}, {s}" for s, o in columns]
+        text += (" Significant or not, AKAZE's median is the higher one in " +
+                 join_words(f"{h} of {t} comparisons at {ms_label(e)}" for e, h, t in highers) + ".")
+        text += (" The table counts the verdicts per exposure and gives AKAZE's median relative to the other's in "
+                 "each comparison.")
+        return text + "\n\n" + table(header, rows)
 
     def ranking_line(self):
-        """Which detector has the lowest Sim(3) error in how many (sequence, exposure) cells: when the
-        winner changes from cell to cell, the differences are of the size of what changes between runs."""
+        """Which detector has the lowest median Sim(3) error in how many (sequence, exposure) cells."""
         best, cells = {d: [] for d in ("fast", "orb", "akaze")}, 0
         for seq in self.sequences:
             for e in self.exposures:
-                values = {d: rmse(self.acc(seq, e, d), "sim3") for d in best}
+                values = {d: median(self.rmses(self.cell(seq, e, d), "sim3")) for d in best}
                 if None in values.values():
                     continue
                 cells += 1
@@ -458,107 +795,80 @@ class Report:
         if not cells:
             return "No complete (sequence, exposure) cell to rank."
         parts = [f"{DETECTOR_NAMES[d]} in {len(v)}" + (f" ({', '.join(v)})" if v else "") for d, v in best.items()]
-        return (f"Lowest Sim(3) error of the three, over the {cells} rendered (sequence, exposure) cells: "
-                + "; ".join(parts) + ".")
-
-    def spread_line(self):
-        """Whether each detector's own error grows with the blur. A series that goes down and up again is
-        run-to-run variation (which features happened to be initialised), not the detector, and it sets
-        the size of the differences one cell can resolve."""
-        series, rough = 0, []
-        for seq in self.sequences:
-            for det in ("fast", "orb", "akaze"):
-                values = [rmse(self.acc(seq, e, det), "sim3") for e in self.exposures]
-                if None in values or len(values) < 3 or min(values) <= 0:
-                    continue
-                series += 1
-                steps = [b - a for a, b in zip(values, values[1:])]
-                if not (all(x > 0 for x in steps) or all(x < 0 for x in steps)):
-                    rough.append((max(values) / min(values), seq, det, values))
-        if not series:
-            return ""
-        text = (f"Each detector's own Sim(3) error against the exposure: {series - len(rough)} of {series} "
-                f"(sequence, detector) series change monotonically")
-        if rough:
-            ratio, seq, det, values = max(rough)
-            text += (f", {len(rough)} go down and up (the widest: {DETECTOR_NAMES[det]} on {seq}, "
-                     f"{' -> '.join(metres(v) for v in values)} m, a factor {ratio:.1f}). A detector's error "
-                     f"that does not simply grow with the blur moves by run-to-run variation (which features "
-                     f"happened to be initialised where), and by as much as the gaps between detectors in a "
-                     f"cell, so the counts above say more than any single percentage")
-        return text + "."
+        return (f"Lowest median Sim(3) error of the three, over the {cells} rendered (sequence, exposure) cells: "
+                + "; ".join(parts) + ". A lowest median alone is not a significant difference.")
 
     def verdict_line(self, seq, other):
         name = DETECTOR_NAMES[other]
-        parts, values, lost_notes = [], [], []
+        parts, found, lost_notes = [], [], []
         for e in self.exposures:
-            a, o = self.acc(seq, e, "akaze"), self.acc(seq, e, other)
-            ra, ro = rmse(a, "sim3"), rmse(o, "sim3")
-            if ra is None or ro is None:
-                parts.append(f"no result at {ms_label(e)}")
+            a_runs, o_runs = self.cell(seq, e, "akaze"), self.cell(seq, e, other)
+            c = self.compare(a_runs, o_runs)
+            if not c:
+                parts.append(f"{ms_label(e)}: no result")
                 continue
-            p = pct_lower(ro, ra)
-            values.append(p)
-            if abs(p) < TIE_PERCENT:
-                word = f"tie at {signed_pct(p)}"
-            elif p > 0:
-                word = f"AKAZE better by {p:.0f}%"
-            else:
-                word = f"{name} better: AKAZE's error {(ra - ro) / ro * 100:.0f}% higher"
-            parts.append(f"{ms_label(e)}: {word} ({metres(ra)} vs {metres(ro)} m)")
-            for run, label in ((a, "AKAZE"), (o, name)):
-                if run["run"]["lost_frames"]:
-                    lost_notes.append(f"{label} lost track in {run['run']['lost_frames']} frames at {ms_label(e)}")
-        wins = sum(p >= TIE_PERCENT for p in values)
-        losses = sum(p <= -TIE_PERCENT for p in values)
-        if not values:
+            found.append(c)
+            parts.append(f"{ms_label(e)}: {self.verdict_word(c, name)} (AKAZE {spread_cell(c['akaze'])} vs "
+                         f"{spread_cell(c['other'])} m, {signed_pct(c['rel'])}, AKAZE lower in "
+                         f"{c['lower']:g} of {c['pairs']} pairs, {p_text(c['p'])})")
+            for runs, label in ((a_runs, "AKAZE"), (o_runs, name)):
+                lost = sum(1 for r in runs if r["run"] and r["run"]["lost_frames"])
+                if lost:
+                    lost_notes.append(f"{lost} of {label}'s runs at {ms_label(e)} lost track")
+        b = sum(c["verdict"] == "better" for c in found)
+        w = sum(c["verdict"] == "worse" for c in found)
+        if not found:
             overall = "no comparison possible"
-        elif wins == len(values):
-            overall = f"**AKAZE beats {name}** at every exposure"
-        elif losses == len(values):
-            overall = f"**AKAZE does not beat {name}**: {name} is better at every exposure"
-        elif wins and not losses:
-            overall = f"**AKAZE beats {name} at {wins} of {len(values)} exposures** and ties at the others"
-        elif losses and not wins:
-            overall = f"**AKAZE does not beat {name}**: {name} is better at {losses} of {len(values)} exposures, tie at the others"
-        elif not wins and not losses:
-            overall = f"**AKAZE and {name} tie** (within {TIE_PERCENT:g}%) at every exposure"
+        elif not b and not w:
+            overall = "no significant difference at any exposure"
         else:
-            overall = f"**mixed**: AKAZE is better at {wins} and {name} at {losses} of {len(values)} exposures"
-        trend = ""
-        if len(values) >= 2:
-            steps = [b - a for a, b in zip(values, values[1:])]
-            if all(s > 0 for s in steps):
-                trend = "; AKAZE's advantage grows with the exposure"
-            elif all(s < 0 for s in steps):
-                trend = "; AKAZE's advantage shrinks with the exposure"
-            else:
-                trend = "; no monotonic trend with the exposure"
-            trend += f" ({' -> '.join(signed_pct(v) for v in values)})"
+            overall = (f"AKAZE better at {b}, worse at {w}, no significant difference at {len(found) - b - w} of "
+                       f"{len(found)} exposures")
         lost = f". Note: {'; '.join(lost_notes)}" if lost_notes else ""
-        return f"- {seq}, AKAZE vs {name}: {overall}{trend}. " + "; ".join(parts) + lost
+        return f"- {seq}, AKAZE vs {name}: {overall}. " + "; ".join(parts) + lost
+
+    def stats_table(self, title, runs_by_det, names):
+        """The paper's rows for each detector's median run, then the RMSE over the seeds."""
+        shown = [median_run(runs) for runs in runs_by_det]
+        n = len(self.seeds)
+        header = [title] + [f"{nm} SE(3)" for nm in names] + [f"{nm} Sim(3)" for nm in names]
+        rows = []
+        for key, label in STATS:
+            row = [label + " [m]"]
+            for alignment in ("se3", "sim3"):
+                for run in shown:
+                    row.append(metres(run["eval"][alignment][key]) if run else "-")
+            rows.append(row)
+        rows.append([f"**RMSE over the {n} seeds: median [min-max] [m]**"] +
+                    [spread_cell(self.rmses(runs, alignment)) for alignment in ("se3", "sim3") for runs in runs_by_det])
+        rows.append(["Seed of the run shown"] + [r["seed"] if r else "-" for r in shown] * 2)
+        rows.append(["Scale (metres per estimate unit), run shown"] + ["1"] * len(shown) +
+                    [f"{r['eval']['sim3']['scale']:.3f}" if r else "-" for r in shown])
+        rows.append(["Poses associated, run shown"] + [str(r["eval"]["pairs"]) if r else "-" for r in shown] * 2)
+        rows.append(["Frames tracked / degraded / lost, run shown"] +
+                    [frames_cell(r) if r and r["run"] else "-" for r in shown] * 2)
+        lost = []
+        for runs in runs_by_det:
+            bad = sum(1 for r in runs if r["run"] and r["run"]["lost_frames"])
+            failed = sum(1 for r in runs if not r["run"] or not r.get("eval"))
+            lost.append(f"{bad} of {len(runs)}" + (f" ({failed} failed)" if failed else ""))
+        rows.append([f"Runs that lost track, of all {n} seeds"] + lost * 2)
+        return table(header, rows)
 
     def accuracy_table(self, number, seq, order, paper):
         names = [DETECTOR_NAMES[d] for d in order]
+        n = len(self.seeds)
         self.emit(f"## Table {number}: {seq} ({' vs '.join(names[:2])}, also {names[2]})", "")
         self.emit(paper, "")
+        self.emit(f"Each detector has {n} runs per exposure (seeds {', '.join(self.seeds)}). The paper's rows "
+                  f"(RMSE to max. error) are those of **the detector's median run**: of its {n} runs, the one "
+                  f"whose Sim(3) RMSE is the median{'' if n % 2 else ' (the lower of the two middle ones)'} (its "
+                  f"seed is given); the SE(3) columns show that same run "
+                  f"after SE(3) alignment. The bold row gives the RMSE of all {n} runs, median [min-max], SE(3) in "
+                  f"the SE(3) columns and Sim(3) in the Sim(3) columns: that row, not one run, is what compares "
+                  f"the detectors (see the verdicts above).", "")
         for e in self.exposures:
-            runs = [self.acc(seq, e, d) for d in order]
-            header = [f"{seq}, {ms_label(e)}"] + [f"{n} SE(3)" for n in names] + [f"{n} Sim(3)" for n in names]
-            rows = []
-            for key, label in STATS:
-                row = [label + " [m]"]
-                for alignment in ("se3", "sim3"):
-                    for run in runs:
-                        ev = run and run.get("eval")
-                        row.append(metres(ev[alignment][key]) if ev else "-")
-                rows.append(row)
-            rows.append(["Scale (metres per estimate unit)"] + ["1"] * len(runs) +
-                        [f"{r['eval']['sim3']['scale']:.3f}" if r and r.get("eval") else "-" for r in runs])
-            rows.append(["Poses associated"] + [str(r["eval"]["pairs"]) if r and r.get("eval") else "-" for r in runs] * 2)
-            rows.append(["Frames tracked / degraded / lost"] +
-                        [frames_cell(r) if r and r["run"] else f"failed: {r['error']}" if r else "-" for r in runs] * 2)
-            self.emit(table(header, rows), "")
+            self.emit(self.stats_table(f"{seq}, {ms_label(e)}", [self.cell(seq, e, d) for d in order], names), "")
         self.emit("Tracked: measured with at least 3 RANSAC inliers; degraded: predicted but not tracked (the first "
                   "frame, which has no features yet, is always one); lost: after more than 10 untracked frames "
                   "in a row the map is dropped and restarted (docs/slam.md), so a run with lost frames has "
@@ -570,76 +880,85 @@ class Report:
         for seq in self.sequences:
             for e in self.exposures:
                 for det in ("fast", "orb", "akaze"):
-                    run = self.acc(seq, e, det)
-                    if not run:
-                        continue
-                    if not run["run"]:
-                        rows.append([seq, ms_label(e), DETECTOR_NAMES[det], f"failed: {run['error']}"] + [""] * 6)
-                        continue
-                    r = run["run"]
-                    rows.append([seq, ms_label(e), DETECTOR_NAMES[det], r["frames"], frames_cell(run),
-                                 r["detected_frames"], f"{r['fps']:.1f}",
-                                 metres(r["ate_se3_rmse"]), metres(r["ate_sim3_rmse"]), rpe_cell(run)])
+                    for run in self.cell(seq, e, det):
+                        if not run["run"]:
+                            rows.append([seq, ms_label(e), DETECTOR_NAMES[det], run["seed"],
+                                         f"failed: {run['error']}"] + [""] * 6)
+                            continue
+                        r = run["run"]
+                        rows.append([seq, ms_label(e), DETECTOR_NAMES[det], run["seed"], r["frames"], frames_cell(run),
+                                     r["detected_frames"], f"{r['fps']:.1f}", metres(rmse(run, "se3")),
+                                     metres(rmse(run, "sim3")), rpe_cell(run)])
         self.emit("## Tracking per run", "",
                   "Frames tracked / degraded / lost for every run (a run that loses track shows **LOST**), frames "
-                  "on which the detector ran (it runs only when the map needs features), and the speed of the "
-                  "accuracy run (pipelined, not a timing run):", "",
-                  table(["sequence", "exposure", "detector", "frames", "tracked / degraded / lost", "detected",
-                         "frames/s", "ATE SE(3) [m]", "ATE Sim(3) [m]", "RPE over 1 s: translation [m] / rotation [deg]"],
-                        rows), "",
-                  "The RPE (`kazeslam eval --rpe-sim3-scale`, TUM's `evaluate_rpe.py` over 1 s pairs, the estimate's "
-                  "motion scaled by its Sim(3) scale) gives the drift per second, rotation included, which the ATE "
-                  "hides.", "")
+                  "on which the detector ran (it runs only when the map needs features), the speed of the "
+                  "accuracy run (pipelined, not a timing run), its ATE and its RPE. The RPE (`kazeslam eval "
+                  "--rpe-sim3-scale`, TUM's `evaluate_rpe.py` over 1 s pairs, the estimate's motion scaled by its "
+                  "Sim(3) scale) gives the drift per second, rotation included, which the ATE hides.", "")
+        lost = [r for r in self.runs if r["kind"] == "accuracy" and r["run"] and r["run"]["lost_frames"]]
+        failed = [r for r in self.runs if r["kind"] == "accuracy" and not r["run"]]
+        total = sum(1 for r in self.runs if r["kind"] == "accuracy")
+        self.emit(f"Of the {total} accuracy runs (the 37 real frames included), {len(lost)} lost track and "
+                  f"{len(failed)} failed.", "")
+        self.emit(f"<details><summary>All {len(rows)} rendered-sequence runs</summary>", "",
+                  table(["sequence", "exposure", "detector", "seed", "frames", "tracked / degraded / lost",
+                         "detected", "frames/s", "ATE SE(3) [m]", "ATE Sim(3) [m]",
+                         "RPE over 1 s: translation [m] / rotation [deg]"], rows), "", "</details>", "")
 
     def real_frames(self):
         order = ("fast", "orb", "akaze")
-        runs = [self.acc("fr1_xyz_real37", "real", d) for d in order]
+        cells = [self.cell("fr1_xyz_real37", "real", d) for d in order]
         names = [DETECTOR_NAMES[d] for d in order]
         self.emit("## The 37 real frames (fr1_xyz)", "",
                   "The first 37 real frames of fr1_xyz (`../shared/data/tum/rgbd_dataset_freiburg1_xyz_first37`, "
-                  "fr1 calibration from the folder's name; the camera moves 0.39 m in 1.2 s):", "")
-        header = ["fr1_xyz, 37 real frames"] + [f"{n} SE(3)" for n in names] + [f"{n} Sim(3)" for n in names]
+                  "fr1 calibration from the folder's name; the camera moves 0.39 m in 1.2 s), each detector run "
+                  f"with the same {len(self.seeds)} seeds; as in Tables 1-2, the paper's rows are those of the "
+                  "median run and the bold row is over all seeds:", "")
+        self.emit(self.stats_table("fr1_xyz, 37 real frames", cells, names), "")
         rows = []
-        for key, label in STATS:
-            row = [label + " [m]"]
-            for alignment in ("se3", "sim3"):
-                for run in runs:
-                    ev = run and run.get("eval")
-                    row.append(metres(ev[alignment][key]) if ev else "-")
-            rows.append(row)
-        rows.append(["Scale (metres per estimate unit)"] + ["1"] * 3 + [f"{r['eval']['sim3']['scale']:.3f}" if r and r.get("eval") else "-" for r in runs])
-        rows.append(["Frames tracked / degraded / lost"] +
-                    [frames_cell(r) if r and r["run"] else f"failed: {r['error']}" if r else "-" for r in runs] * 2)
-        self.emit(table(header, rows), "")
-        values = [rmse(r, "sim3") for r in runs]
-        if None not in values:
-            fast, orb, akaze = values
-            self.emit(f"Sim(3) RMSE: AKAZE {metres(akaze)} m against FAST {metres(fast)} m ({signed_pct(pct_lower(fast, akaze))}) "
-                      f"and ORB {metres(orb)} m ({signed_pct(pct_lower(orb, akaze))}). 37 frames (1.2 s) are far too few to "
-                      "rank the detectors: these differences are a few millimetres.", "")
+        for det, runs in zip(order, cells):
+            by_seed = {r["seed"]: r for r in runs}
+            rows.append([DETECTOR_NAMES[det]] + [metres(rmse(by_seed.get(s), "sim3")) for s in self.seeds])
+        self.emit("Sim(3) ATE RMSE [m] by seed:", "",
+                  table(["detector"] + [f"seed {s}" for s in self.seeds], rows), "")
+        parts = []
+        for other, runs in (("fast", cells[0]), ("orb", cells[1])):
+            c = self.compare(cells[2], runs)
+            if c:
+                parts.append(f"against {DETECTOR_NAMES[other]}: {self.verdict_word(c, DETECTOR_NAMES[other])} "
+                             f"(AKAZE {spread_cell(c['akaze'])} vs {spread_cell(c['other'])} m, "
+                             f"{signed_pct(c['rel'])}, {p_text(c['p'])})")
+        if parts:
+            self.emit("By the rule above, AKAZE " + "; ".join(parts) + ". 37 frames (1.2 s) are far too few to "
+                      "rank the detectors on real images in any case: these differences are millimetres.", "")
 
     def figures(self):
         e = self.meta["figure_exposure"]
+        n = len(self.seeds)
         self.emit("## Figures 1-3", "")
         for number, det in ((1, "fast"), (2, "akaze")):
             fig = self.figure(f"fr1_room_{det}_trajectory.png")
-            run = self.acc("fr1_room", e, det)
-            if fig:
-                ev = run["eval"]
+            runs = self.cell("fr1_room", e, det)
+            seed = self.meta.get(f"fig_{det}_seed", "")
+            run = next((r for r in runs if r["seed"] == seed), None)
+            if fig and run and run.get("eval"):
                 self.emit(f"**Fig. {number}.** Localisation using {DETECTOR_NAMES[det]} on fr1_room ({ms_label(e)} "
-                          f"exposure): top view of the ground truth (grey) and the Sim(3)-aligned estimate coloured "
-                          f"by its error, and the error over time (`kazeslam eval --plot`). Sim(3) RMSE "
-                          f"{metres(ev['sim3']['rmse'])} m.", "", f"![Fig. {number}]({fig})", "")
+                          f"exposure), the detector's median run of its {n} seeds (seed {seed}, the run of Table 1): "
+                          f"top view of the ground truth (grey) and the Sim(3)-aligned estimate coloured by its "
+                          f"error, and the error over time (`kazeslam eval --plot`). Sim(3) RMSE "
+                          f"{metres(run['eval']['sim3']['rmse'])} m (over the seeds "
+                          f"{spread_cell(self.rmses(runs, 'sim3'))} m).", "", f"![Fig. {number}]({fig})", "")
             else:
-                self.emit(f"Fig. {number}: not produced (the {DETECTOR_NAMES[det]} run or its evaluation failed).", "")
+                self.emit(f"Fig. {number}: not produced (the {DETECTOR_NAMES[det]} runs or their evaluation failed).", "")
         fig = self.figure("fr1_room_akaze_overlay.png")
         frame = self.meta.get("fig3_frame", "")
-        if fig and frame:
-            run = self.acc("fr1_room", e, "akaze")
+        seed = self.meta.get("fig_akaze_seed", "")
+        run = next((r for r in self.cell("fr1_room", e, "akaze") if r["seed"] == seed), None)
+        if fig and frame and run:
             row = next((r for r in read_stats(run["prefix"] + ".stats.csv") if r["frame"] == frame), None)
             counts = ""
-            own = read_stats(os.path.join(self.out, "fig3.stats.csv")) if os.path.exists(
-                os.path.join(self.out, "fig3.stats.csv")) else []
+            own_path = os.path.join(self.out, "fig3.stats.csv")
+            own = read_stats(own_path) if os.path.exists(own_path) else []
             keys = ("detections", "predicted", "searched", "matched", "low_innovation_inliers", "rescued")
             same = bool(own and row) and all(own[-1][k] == row[k] for k in keys)
             if row:
@@ -649,8 +968,9 @@ class Report:
                           f"1-point RANSAC" + (" (the overlay run's statistics of this frame are those of the "
                                                "table's run)." if same else "; WARNING: the overlay run's statistics "
                                                "of this frame differ from the table's run."))
-            self.emit(f"**Fig. 3.** Frame {frame} of the AKAZE run on fr1_room ({ms_label(e)} exposure, `kazeslam run "
-                      f"--viz`). Green rings: the features detected by AKAZE; ellipses: the 95% search regions of the "
+            self.emit(f"**Fig. 3.** Frame {frame} of AKAZE's median run on fr1_room ({ms_label(e)} exposure, seed "
+                      f"{seed}, the run of Fig. 2; `kazeslam run --seed {seed} --max-frames {int(frame) + 1} --viz`). "
+                      f"Green rings: the features detected by AKAZE; ellipses: the 95% search regions of the "
                       f"predicted features, red: matched and accepted by 1-point RANSAC (low-innovation inliers), "
                       f"orange: matched and accepted by the rescue step (high-innovation inliers; the paper draws "
                       f"both as matched), pink: rejected by 1-point RANSAC, blue: not found in the "
@@ -665,8 +985,8 @@ class Report:
         m = self.meta
         runs = [r for r in self.runs if r["kind"] == "timing"]
         self.emit("## Combined runtime", "",
-                  f"The first {m['timing_frames']} frames of the fr1_room render at {ms_label(m['timing_exposure'])} "
-                  f"exposure (640x480), per detector: offline with `--pipeline off` (read, detect and filter one "
+                  f"The first {m['timing_frames']} frames (`--max-frames {m['timing_frames']}`) of the fr1_room "
+                  f"render at {ms_label(m['timing_exposure'])} exposure (640x480), RANSAC seed 1, per detector: offline with `--pipeline off` (read, detect and filter one "
                   f"after another on one thread) and `--pipeline on` (a reader thread, and detection of frame k on a "
                   f"worker beside the filter on frame k: docs/design.md), {m['timing_repeats']} runs each, "
                   f"interleaved, the run with the median frame rate shown; then one `--realtime` pipelined run "
@@ -768,6 +1088,31 @@ class Report:
         self.emit("### Summary", "",
                   table(["detector", "sequential fps", "pipelined fps", "speedup pipelined / sequential",
                          "real time: latency median / max [ms]", "real time: dropped frames"], summary), "")
+        loads = []
+        for r in runs:
+            try:
+                loads.append(float(r["load"]))
+            except ValueError:
+                pass
+        try:
+            cores = int(m["nproc"])
+        except (KeyError, ValueError):
+            cores = 0
+        if loads and cores:
+            # A run of this experiment keeps up to all cores busy itself; one more runnable task than cores
+            # means other work.
+            limit = cores + 1
+            busy = sum(v > limit for v in loads)
+            if busy:
+                self.emit(f"The 1-minute load average was above {limit} (the machine's {cores} cores plus one) at the "
+                          f"start of {busy} of "
+                          f"the {len(loads)} timing runs (highest {max(loads):.2f}), a sign that other work shared "
+                          f"the machine then: those timings, and the pipelined speedups above all (the pipeline "
+                          f"needs the second core), are lower than an idle machine would give.", "")
+            else:
+                self.emit(f"The 1-minute load average stayed at or below {limit} (the machine's {cores} cores plus "
+                          f"one; a run of this experiment itself keeps up to {cores} busy) at the start of all "
+                          f"{len(loads)} timing runs (highest {max(loads):.2f}).", "")
 
     def write(self):
         self.header()
@@ -798,6 +1143,9 @@ def main():
     rep.add_argument("--results", required=True)
     pick = sub.add_parser("pick-frame")
     pick.add_argument("stats")
+    med = sub.add_parser("median-seed")
+    for name in ("out", "seq", "exposure", "detector"):
+        med.add_argument(name)
     shrink = sub.add_parser("shrink-png")
     shrink.add_argument("src")
     shrink.add_argument("dst")
@@ -806,6 +1154,10 @@ def main():
         Report(args.out, args.results).write()
     elif args.command == "pick-frame":
         print(pick_frame(args.stats))
+    elif args.command == "median-seed":
+        run = median_run([r for r in read_manifest(args.out) if r["kind"] == "accuracy" and
+                          (r["seq"], r["exposure"], r["detector"]) == (args.seq, args.exposure, args.detector)])
+        print(run["seed"] if run else "")
     else:
         shrink_png(args.src, args.dst)
 
