@@ -1,10 +1,14 @@
 # Runs every perf test with its candidate slowed by the fraction SLOWDOWN and passes only when each test
 # that ran failed on its floor (the harness's "timing regression" message): a real regression of that
 # size would be caught. A test failing for another reason, or passing, fails this check.
-#   cmake -DPERF_TESTS=<perf_tests> -DSLOWDOWN=0.3 -DREPORT=<report.json> -P check_injected_slowdown.cmake
+# FILTER, a gtest filter, picks the tests (default: all).
+#   cmake -DPERF_TESTS=<perf_tests> -DSLOWDOWN=0.3 -DREPORT=<report.json> [-DFILTER=...] -P check_injected_slowdown.cmake
+if(NOT DEFINED FILTER)
+  set(FILTER "*")
+endif()
 set(ENV{KAZESLAM_PERF_INJECT_SLOWDOWN} ${SLOWDOWN})
 file(REMOVE ${REPORT})  # so that a crash cannot leave the last run's report to be read
-execute_process(COMMAND ${PERF_TESTS} --gtest_output=json:${REPORT} RESULT_VARIABLE exit_code)
+execute_process(COMMAND ${PERF_TESTS} --gtest_filter=${FILTER} --gtest_output=json:${REPORT} RESULT_VARIABLE exit_code)
 if(exit_code EQUAL 0)
   message(FATAL_ERROR "perf_tests passed with a slowdown of ${SLOWDOWN} injected")
 endif()

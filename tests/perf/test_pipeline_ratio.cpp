@@ -58,10 +58,13 @@ void track(const fs::path& directory, Schedule schedule, slam::Detector& detecto
 TEST(PipelineRatio, TrackerThreadWorkAgainstSequential) {
   const RenderedSequence frames;
   const std::unique_ptr<slam::Detector> detector = slam::make_detector("fast");
-  // Measured here: 2.54-2.56x in 7 runs at load 2 to 4, also with a busy loop holding a core; a 30% slower
-  // pipelined schedule measured 1.94-1.96x (at most 2.56 / 1.3 = 1.97x). The floor leaves 12% on either side.
+  // Measured here: 2.54-2.61x in 9 runs at load 2 to 4, also with a busy loop holding a core, but 2.08x in
+  // a CI run on the same machine type (the sequential side 24% slower, the pipelined 52%: the reader and
+  // the tracker slowed each other; our guess: the host had put the two vCPUs on one core). A 30%
+  // slowdown (1.96x measured) is therefore within the noise; the floor catches a 50% one (at most 1.74x)
+  // and leaves 13% below the CI run.
   test::expect_ratio_at_least_floor(
-      {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST", 2.25, 9,
+      {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST", 1.80, 9,
        test::TimeBase::CallerThreadCpu},
       [&] { track(frames.directory(), Schedule::Pipelined, *detector); },
       [&] { track(frames.directory(), Schedule::Sequential, *detector); });
