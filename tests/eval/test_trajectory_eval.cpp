@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "kazeslam/eval/ate.hpp"
+#include "support/exception_message.hpp"
 #include "support/test_data.hpp"
 
 namespace kazeslam::eval {
@@ -22,12 +23,7 @@ Eigen::Matrix3d rotation_about(const Eigen::Vector3d& axis, double angle) {
 }
 
 std::string error_of(const Points& estimate, const Points& ground_truth) {
-  try {
-    align(estimate, ground_truth, Alignment::se3);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return {};
+  return test::message_of<std::invalid_argument>([&] { align(estimate, ground_truth, Alignment::se3); });
 }
 
 // A tetrahedron-like set, not coplanar.

@@ -27,17 +27,6 @@ inline cv::Mat frame_image(std::size_t index) {
   return cv::Mat(kFrameHeight, kFrameWidth, CV_8UC3, cv::Scalar(level, level, level));
 }
 
-// The message of the std::exception that `action` throws; empty when it throws none.
-template <typename Action>
-std::string error_of(Action&& action) {
-  try {
-    action();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return {};
-}
-
 // The sensor.yaml of EuRoC's MH_01_easy cam0, comments, multi-line matrix and all.
 inline const char* const kEurocSensorYaml = R"(%YAML:1.0
 # General sensor definitions.

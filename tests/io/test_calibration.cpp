@@ -8,13 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "io/sequence_files.hpp"
+#include "support/exception_message.hpp"
 #include "kazeslam/io/calibration.hpp"
 
 namespace kazeslam::io {
 namespace {
 
 namespace fs = std::filesystem;
-using test::error_of;
+using kazeslam::test::message_of;
 using test::SequenceFiles;
 
 TEST(CalibrationPresets, HoldTheTumCameras) {
@@ -42,21 +43,21 @@ TEST(CalibrationPresets, HoldTheTumCameras) {
 }
 
 TEST(CalibrationPresets, UnknownNameListsTheKnownOnes) {
-  const std::string message = error_of([] { calibration_preset("fr4"); });
+  const std::string message = message_of([] { calibration_preset("fr4"); });
   EXPECT_NE(message.find("unknown calibration preset 'fr4' (known: fr1, fr2, fr3)"), std::string::npos) << message;
 }
 
 TEST(CalibrationValidate, NamesTheContextAndField) {
   Calibration calibration = calibration_preset("fr1");
   calibration.fy = -1.0;
-  EXPECT_EQ(error_of([&] { validate(calibration, "mine"); }), "mine: fy must be positive (got -1)");
+  EXPECT_EQ(message_of([&] { validate(calibration, "mine"); }), "mine: fy must be positive (got -1)");
   calibration = calibration_preset("fr1");
   calibration.k2 = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(error_of([&] { validate(calibration, "mine"); }), "mine: k2 is not finite");
+  EXPECT_EQ(message_of([&] { validate(calibration, "mine"); }), "mine: k2 is not finite");
   calibration = calibration_preset("fr1");
   calibration.height = 0;
-  EXPECT_EQ(error_of([&] { validate(calibration, "mine"); }), "mine: height must be positive (got 0)");
-  EXPECT_EQ(error_of([] { validate(calibration_preset("fr3"), "mine"); }), "");
+  EXPECT_EQ(message_of([&] { validate(calibration, "mine"); }), "mine: height must be positive (got 0)");
+  EXPECT_NO_THROW(validate(calibration_preset("fr3"), "mine"));
 }
 
 using CalibrationYaml = SequenceFiles;
@@ -116,7 +117,7 @@ TEST_F(CalibrationYaml, LoadCalibrationTakesPresetsAndFiles) {
   const fs::path path = dir_ / "fr3.yaml";
   write_calibration_yaml(path, calibration_preset("fr3"));
   EXPECT_EQ(load_calibration(path.string()), calibration_preset("fr3"));
-  EXPECT_NE(error_of([&] { load_calibration((dir_ / "nope.yaml").string()); }).find("calibration file not found"),
+  EXPECT_NE(message_of([&] { load_calibration((dir_ / "nope.yaml").string()); }).find("calibration file not found"),
             std::string::npos);
 }
 
@@ -145,7 +146,7 @@ TEST_P(CalibrationYamlErrors, NameFileAndKey) {
   ASSERT_NE(at, std::string::npos) << bad.replace;
   content.replace(at, std::string(bad.replace).size(), bad.with);
   const fs::path path = write_text("bad.yaml", content);
-  const std::string message = error_of([&] { read_calibration_yaml(path); });
+  const std::string message = message_of([&] { read_calibration_yaml(path); });
   EXPECT_NE(message.find(path.string() + ": " + bad.message), std::string::npos) << message;
 }
 
@@ -165,9 +166,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST_F(CalibrationYaml, MissingOrUnparsableFileIsNamed) {
   const fs::path missing = dir_ / "missing.yaml";
-  EXPECT_EQ(error_of([&] { read_calibration_yaml(missing); }), "calibration file not found: " + missing.string());
+  EXPECT_EQ(message_of([&] { read_calibration_yaml(missing); }), "calibration file not found: " + missing.string());
   const fs::path broken = write_text("broken.yaml", "%YAML:1.0\nCamera.fx: [1, 2\n");
-  const std::string message = error_of([&] { read_calibration_yaml(broken); });
+  const std::string message = message_of([&] { read_calibration_yaml(broken); });
   EXPECT_NE(message.find("cannot parse calibration file " + broken.string()), std::string::npos) << message;
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "io/sequence_files.hpp"
+#include "support/exception_message.hpp"
 #include "kazeslam/io/euroc.hpp"
 #include "kazeslam/io/sequence.hpp"
 
@@ -11,7 +12,7 @@ namespace kazeslam::io {
 namespace {
 
 namespace fs = std::filesystem;
-using test::error_of;
+using kazeslam::test::message_of;
 using test::level_of;
 using test::SequenceFiles;
 
@@ -58,20 +59,20 @@ TEST_F(EurocSequence, GroundTruthIsOptionalAndMissingImagesAreListed) {
   EXPECT_EQ(sequence->ground_truth(), nullptr);
   ASSERT_EQ(sequence->missing_frames().size(), 1u);
   EXPECT_EQ(sequence->missing_frames()[0].index, 0u);
-  EXPECT_NE(error_of([&] { sequence->load(0); }).find(gone.string()), std::string::npos);
+  EXPECT_NE(message_of([&] { sequence->load(0); }).find(gone.string()), std::string::npos);
 }
 
 TEST_F(EurocSequence, WithoutSensorYamlTheCallerMustGiveACalibration) {
   const fs::path folder = write_euroc_folder("V1_01_easy", 1);
   fs::remove(folder / "mav0" / "cam0" / "sensor.yaml");
-  EXPECT_NE(error_of([&] { open_euroc_sequence(folder); }).find("no calibration for"), std::string::npos);
+  EXPECT_NE(message_of([&] { open_euroc_sequence(folder); }).find("no calibration for"), std::string::npos);
   SequenceOptions options;
   options.calibration = calibration_preset("fr1");
   EXPECT_EQ(open_euroc_sequence(folder, options)->calibration_source(), "caller");
 }
 
 TEST_F(EurocSequence, NotAnEurocFolder) {
-  EXPECT_NE(error_of([&] { open_euroc_sequence(dir_); }).find("no mav0/cam0/data.csv"), std::string::npos);
+  EXPECT_NE(message_of([&] { open_euroc_sequence(dir_); }).find("no mav0/cam0/data.csv"), std::string::npos);
 }
 
 struct BadCsv {
@@ -87,7 +88,7 @@ TEST_P(EurocCsvErrors, NameFileAndLine) {
   const BadCsv& bad = GetParam();
   const fs::path folder = write_euroc_folder("MH_01_easy", 2);
   const fs::path file = write_text(fs::path("MH_01_easy") / "mav0" / bad.file, bad.content);
-  const std::string message = error_of([&] { open_euroc_sequence(folder); });
+  const std::string message = message_of([&] { open_euroc_sequence(folder); });
   EXPECT_NE(message.find(file.string() + ":3: " + bad.message), std::string::npos) << message;
 }
 
@@ -131,7 +132,7 @@ TEST_P(EurocSensorErrors, NameFileLineAndKey) {
   ASSERT_NE(at, std::string::npos) << bad.replace;
   content.replace(at, std::string(bad.replace).size(), bad.with);
   const fs::path path = write_text("sensor.yaml", content);
-  const std::string message = error_of([&] { read_euroc_camera(path); });
+  const std::string message = message_of([&] { read_euroc_camera(path); });
   EXPECT_NE(message.find(path.string() + bad.message), std::string::npos) << message;
 }
 

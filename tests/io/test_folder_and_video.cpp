@@ -5,13 +5,14 @@
 #include <opencv2/videoio.hpp>
 
 #include "io/sequence_files.hpp"
+#include "support/exception_message.hpp"
 #include "kazeslam/io/sequence.hpp"
 
 namespace kazeslam::io {
 namespace {
 
 namespace fs = std::filesystem;
-using test::error_of;
+using kazeslam::test::message_of;
 using test::level_of;
 using test::SequenceFiles;
 
@@ -58,24 +59,24 @@ TEST_F(ImageFolder, FrameRateComesFromTheOptionsOrTheCalibration) {
   write_frame("0.png", 0);
   write_frame("1.png", 1);
   SequenceOptions options;
-  EXPECT_NE(error_of([&] { open_image_folder(dir_, options); }).find("needs a frame rate"), std::string::npos);
+  EXPECT_NE(message_of([&] { open_image_folder(dir_, options); }).find("needs a frame rate"), std::string::npos);
   options.calibration = calibration_preset("fr1");
   EXPECT_DOUBLE_EQ(open_image_folder(dir_, options)->timestamp(1), 1.0 / 30.0);
   options.fps = -5.0;
-  EXPECT_NE(error_of([&] { open_image_folder(dir_, options); }).find("must be positive"), std::string::npos);
+  EXPECT_NE(message_of([&] { open_image_folder(dir_, options); }).find("must be positive"), std::string::npos);
 }
 
 TEST_F(ImageFolder, NeedsACalibrationUnlessInspecting) {
   write_frame("0.png", 0);
   SequenceOptions options;
   options.fps = 30.0;
-  EXPECT_NE(error_of([&] { open_image_folder(dir_, options); }).find("no calibration for"), std::string::npos);
+  EXPECT_NE(message_of([&] { open_image_folder(dir_, options); }).find("no calibration for"), std::string::npos);
   options.require_calibration = false;
   EXPECT_EQ(open_image_folder(dir_, options)->calibration(), nullptr);
 }
 
 TEST_F(ImageFolder, EmptyFolderIsAnError) {
-  EXPECT_NE(error_of([&] { open_image_folder(dir_, at_fps(30.0)); }).find("no images in " + dir_.string()),
+  EXPECT_NE(message_of([&] { open_image_folder(dir_, at_fps(30.0)); }).find("no images in " + dir_.string()),
             std::string::npos);
 }
 
@@ -128,10 +129,10 @@ TEST_F(VideoFile, FrameRateOptionReplacesTheFilesTiming) {
 
 TEST_F(VideoFile, UnreadableOrMissingFileIsNamed) {
   const fs::path garbage = write_text("garbage.avi", "this is not a video");
-  const std::string message = error_of([&] { open_video(garbage, at_fps(30.0)); });
+  const std::string message = message_of([&] { open_video(garbage, at_fps(30.0)); });
   EXPECT_NE(message.find(garbage.string()), std::string::npos) << message;
   const fs::path missing = dir_ / "missing.avi";
-  EXPECT_EQ(error_of([&] { open_video(missing); }), "video not found: " + missing.string());
+  EXPECT_EQ(message_of([&] { open_video(missing); }), "video not found: " + missing.string());
 }
 
 }  // namespace

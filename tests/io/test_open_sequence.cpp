@@ -5,13 +5,14 @@
 #include <opencv2/videoio.hpp>
 
 #include "io/sequence_files.hpp"
+#include "support/exception_message.hpp"
 #include "kazeslam/io/sequence.hpp"
 
 namespace kazeslam::io {
 namespace {
 
 namespace fs = std::filesystem;
-using test::error_of;
+using kazeslam::test::message_of;
 using test::SequenceFiles;
 
 using OpenSequence = SequenceFiles;
@@ -45,12 +46,12 @@ TEST_F(OpenSequence, PicksTheReaderFromTheLayout) {
 TEST_F(OpenSequence, UnknownLayoutSaysWhatWasExpected) {
   fs::create_directories(dir_ / "empty");
   for (const fs::path& path : {dir_ / "empty", write_text("poses.csv", "1,2,3\n")}) {
-    const std::string message = error_of([&] { open_sequence(path); });
+    const std::string message = message_of([&] { open_sequence(path); });
     EXPECT_EQ(message.rfind("unknown sequence layout: " + path.string() + " (expected a TUM RGB-D folder", 0), 0u)
         << message;
   }
   const fs::path missing = dir_ / "nowhere";
-  EXPECT_EQ(error_of([&] { open_sequence(missing); }), "sequence not found: " + missing.string());
+  EXPECT_EQ(message_of([&] { open_sequence(missing); }), "sequence not found: " + missing.string());
 }
 
 TEST(SequenceLayoutNames, AreStable) {

@@ -5,13 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "io/sequence_files.hpp"
+#include "support/exception_message.hpp"
 #include "kazeslam/io/sequence.hpp"
 
 namespace kazeslam::io {
 namespace {
 
 namespace fs = std::filesystem;
-using test::error_of;
+using kazeslam::test::message_of;
 using test::level_of;
 using test::SequenceFiles;
 
@@ -81,12 +82,12 @@ TEST_F(TumSequence, FolderYamlBeatsTheFolderNameAndTheCallerBeatsBoth) {
   EXPECT_EQ(from_caller->calibration_source(), "caller");
 
   options.calibration->fx = -1.0;
-  EXPECT_NE(error_of([&] { open_tum_sequence(folder, options); }).find("fx must be positive"), std::string::npos);
+  EXPECT_NE(message_of([&] { open_tum_sequence(folder, options); }).find("fx must be positive"), std::string::npos);
 }
 
 TEST_F(TumSequence, WithoutAnyCalibrationTheCallerMustGiveOne) {
   const fs::path folder = write_tum_folder("my_recording", 1);
-  const std::string message = error_of([&] { open_tum_sequence(folder); });
+  const std::string message = message_of([&] { open_tum_sequence(folder); });
   EXPECT_NE(message.find("no calibration for " + folder.string()), std::string::npos) << message;
 
   SequenceOptions inspect;
@@ -106,7 +107,7 @@ TEST_F(TumSequence, MissingImagesAreListedAndFailOnlyWhenLoaded) {
   EXPECT_EQ(sequence->missing_frames()[0].index, 1u);
   EXPECT_EQ(sequence->missing_frames()[0].path, gone);
 
-  EXPECT_NE(error_of([&] { sequence->load(1); }).find("image file not found: " + gone.string()), std::string::npos);
+  EXPECT_NE(message_of([&] { sequence->load(1); }).find("image file not found: " + gone.string()), std::string::npos);
   const FrameLoad skipped = sequence->try_load(1);
   EXPECT_FALSE(skipped);
   EXPECT_NE(skipped.error.find(gone.string()), std::string::npos) << skipped.error;
@@ -122,7 +123,7 @@ TEST_F(TumSequence, UndecodableImageFailsOnLoadWithItsName) {
                                      "not a png");
   const auto sequence = open_tum_sequence(folder);
   EXPECT_TRUE(sequence->missing_frames().empty());  // present, only unreadable
-  EXPECT_NE(error_of([&] { sequence->load(0, ImageMode::Colour); }).find("cannot decode image " + broken.string()),
+  EXPECT_NE(message_of([&] { sequence->load(0, ImageMode::Colour); }).find("cannot decode image " + broken.string()),
             std::string::npos);
   EXPECT_FALSE(sequence->try_load(0));
 }
@@ -130,15 +131,15 @@ TEST_F(TumSequence, UndecodableImageFailsOnLoadWithItsName) {
 TEST_F(TumSequence, BadGroundTruthNamesItsLine) {
   const fs::path folder = write_tum_folder("rgbd_dataset_freiburg1_xyz", 1);
   write_text(fs::path("rgbd_dataset_freiburg1_xyz") / "groundtruth.txt", "# gt\n1.0 0 0 0 0 0 0\n");
-  const std::string message = error_of([&] { open_tum_sequence(folder); });
+  const std::string message = message_of([&] { open_tum_sequence(folder); });
   EXPECT_NE(message.find((folder / "groundtruth.txt").string() + ":2:"), std::string::npos) << message;
 }
 
 TEST_F(TumSequence, EmptyListAndMissingFolderAreErrors) {
   write_text("rgbd_dataset_freiburg1_xyz/rgb.txt", "# nothing yet\n");
-  EXPECT_NE(error_of([&] { open_tum_sequence(dir_ / "rgbd_dataset_freiburg1_xyz"); }).find("no frames listed in"),
+  EXPECT_NE(message_of([&] { open_tum_sequence(dir_ / "rgbd_dataset_freiburg1_xyz"); }).find("no frames listed in"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { open_tum_sequence(dir_ / "elsewhere"); }).find("not a TUM RGB-D folder"),
+  EXPECT_NE(message_of([&] { open_tum_sequence(dir_ / "elsewhere"); }).find("not a TUM RGB-D folder"),
             std::string::npos);
 }
 
@@ -154,7 +155,7 @@ class TumListErrors : public SequenceFiles, public ::testing::WithParamInterface
 TEST_P(TumListErrors, NameFileAndLine) {
   const BadList& bad = GetParam();
   const fs::path list = write_text(fs::path("rgbd_dataset_freiburg1_xyz") / bad.file, bad.content);
-  const std::string message = error_of([&] { open_tum_sequence(list.parent_path()); });
+  const std::string message = message_of([&] { open_tum_sequence(list.parent_path()); });
   EXPECT_NE(message.find(list.string() + ":3: " + bad.message), std::string::npos) << message;
 }
 

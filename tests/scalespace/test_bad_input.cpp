@@ -8,32 +8,23 @@
 
 #include "kazeslam/scalespace/detector.hpp"
 #include "kazeslam/scalespace/feature2d.hpp"
+#include "support/exception_message.hpp"
 #include "support/test_images.hpp"
 
 namespace kazeslam::scalespace {
 namespace {
 
-template <class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
 class BadInput : public ::testing::TestWithParam<BackendKind> {};
 
 TEST_P(BadInput, EmptyAndWrongTypesThrow) {
   Detector detector({}, GetParam(), 1);
-  EXPECT_NE(message_of([&] { detector.detect(cv::Mat()); }).find("empty"), std::string::npos);
-  EXPECT_NE(message_of([&] { detector.detect(cv::Mat(10, 10, CV_64F, 0.5)); }).find("depth"), std::string::npos);
-  EXPECT_NE(message_of([&] { detector.detect(cv::Mat(10, 10, CV_8UC2)); }).find("channels"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(cv::Mat()); }).find("empty"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(cv::Mat(10, 10, CV_64F, 0.5)); }).find("depth"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(cv::Mat(10, 10, CV_8UC2)); }).find("channels"), std::string::npos);
   cv::Mat1f nan_image(20, 20, 0.5f);
   nan_image(3, 4) = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_NE(message_of([&] { detector.detect(nan_image); }).find("NaN"), std::string::npos);
-  EXPECT_NE(message_of([&] { detector.detect(cv::Mat1b(20, 20), cv::Mat1b(10, 10)); }).find("mask"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(nan_image); }).find("NaN"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(cv::Mat1b(20, 20), cv::Mat1b(10, 10)); }).find("mask"), std::string::npos);
 }
 
 TEST_P(BadInput, TinyImagesGiveNoKeypoints) {
@@ -63,7 +54,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, BadInput, ::testing::Values(BackendKind::Refe
 TEST(BadInput, InvalidOptionsAndThreadsThrow) {
   DetectorOptions nan_threshold;
   nan_threshold.threshold = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_NE(message_of([&] { Detector d(nan_threshold); }).find("threshold"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { Detector d(nan_threshold); }).find("threshold"), std::string::npos);
   DetectorOptions zero_threshold;
   zero_threshold.threshold = 0.0f;
   EXPECT_THROW(Detector{zero_threshold}, std::invalid_argument);

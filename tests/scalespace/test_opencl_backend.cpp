@@ -17,6 +17,7 @@
 #include "scalespace/opencl_context.hpp"
 #include "scalespace/opencl_kernel_sources.hpp"
 #include "support/backend_agreement.hpp"
+#include "support/exception_message.hpp"
 #include "support/opencl_available.hpp"
 #include "support/scoped_environment.hpp"
 #include "support/test_data.hpp"
@@ -29,16 +30,6 @@ using test::expect_keypoints_agree;
 using test::expect_levels_agree;
 using test::identical;
 
-
-template <class F>
-std::string runtime_error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // A fresh directory under the test temporary directory.
 std::filesystem::path fresh_directory(const std::string& name) {
@@ -189,7 +180,7 @@ TEST(OpenClProgram, ABuildErrorCarriesTheBuildLog) {
   OpenClOptions uncached;
   uncached.cache_programs = false;
   const opencl::DeviceContext holder(device, uncached);
-  const std::string message = runtime_error_of([&] {
+  const std::string message = test::message_of<std::runtime_error>([&] {
     opencl::build_program(holder.context(), device, "__kernel void broken(__global float* a) { a[0] = b; }",
                           opencl::kernel_build_options(device), {});
   });
@@ -203,13 +194,13 @@ TEST(OpenClDevice, AnUnknownDeviceGivesAClearError) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
   OpenClOptions by_name;
   by_name.device = "no-such-device";
-  std::string message = runtime_error_of([&] { Detector({}, BackendKind::OpenCL, 1, by_name); });
+  std::string message = test::message_of<std::runtime_error>([&] { Detector({}, BackendKind::OpenCL, 1, by_name); });
   EXPECT_NE(message.find("no OpenCL device matches 'no-such-device'"), std::string::npos) << message;
   EXPECT_NE(message.find(opencl::list_devices().front().name), std::string::npos) << message;
 
   OpenClOptions by_index;
   by_index.device = "99";
-  message = runtime_error_of([&] { Detector({}, BackendKind::OpenCL, 1, by_index); });
+  message = test::message_of<std::runtime_error>([&] { Detector({}, BackendKind::OpenCL, 1, by_index); });
   EXPECT_NE(message.find("no OpenCL device with index 99"), std::string::npos) << message;
 }
 
@@ -217,7 +208,7 @@ TEST(OpenClDevice, TheEnvironmentSelectsTheDevice) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
   {
     const test::ScopedEnvironmentVariable variable("KAZESLAM_OPENCL_DEVICE", "no-such-device");
-    const std::string message = runtime_error_of([] { Detector({}, BackendKind::OpenCL, 1); });
+    const std::string message = test::message_of<std::runtime_error>([] { Detector({}, BackendKind::OpenCL, 1); });
     EXPECT_NE(message.find("$KAZESLAM_OPENCL_DEVICE"), std::string::npos) << message;
     OpenClOptions explicit_device;
     explicit_device.device = "0";  // the option wins over the variable
@@ -235,14 +226,14 @@ TEST(OpenClBackend, AnImageBeyondTheDeviceMemoryGivesAClearError) {
   StageTimes times;
   // Far beyond any device: the buffers are checked before the image is touched.
   const ScaleSpacePlan plan = make_plan({}, 200000, 200000);
-  const std::string message = runtime_error_of([&] { backend->compute(plan, cv::Mat1f(), times); });
+  const std::string message = test::message_of<std::runtime_error>([&] { backend->compute(plan, cv::Mat1f(), times); });
   EXPECT_NE(message.find("out of OpenCL device memory"), std::string::npos) << message;
 }
 
 TEST(OpenClErrors, StatusCodesAreNamed) {
   EXPECT_EQ(opencl::error_name(CL_OUT_OF_RESOURCES), "CL_OUT_OF_RESOURCES");
   EXPECT_EQ(opencl::error_name(-1001), "CL_PLATFORM_NOT_FOUND_KHR");
-  const std::string message = runtime_error_of([] { opencl::check(CL_INVALID_KERNEL_NAME, "clCreateKernel(x)"); });
+  const std::string message = test::message_of<std::runtime_error>([] { opencl::check(CL_INVALID_KERNEL_NAME, "clCreateKernel(x)"); });
   EXPECT_EQ(message, "clCreateKernel(x) failed: CL_INVALID_KERNEL_NAME (-46)");
   EXPECT_NO_THROW(opencl::check(CL_SUCCESS, "nothing"));
 }

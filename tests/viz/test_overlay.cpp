@@ -21,6 +21,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "kazeslam/viz/overlay.hpp"
+#include "support/exception_message.hpp"
 #include "support/scoped_environment.hpp"
 
 namespace kazeslam::viz {
@@ -89,17 +90,6 @@ double farthest_drawn_pixel(const cv::Mat& overlay, const Eigen::Vector2d& centr
     }
   }
   return farthest;
-}
-
-template <typename Exception, typename Call>
-std::string message_of(Call&& call) {
-  try {
-    call();
-  } catch (const Exception& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no exception thrown";
-  return {};
 }
 
 TEST(TrackingOverlay, GreyInputComesOutBgrOfTheSameSizeAndTheInputIsUntouched) {
@@ -250,7 +240,7 @@ TEST(TrackingOverlay, BadCovarianceOrMeasurementLeavesOutOnlyThatPart) {
 
 TEST(TrackingOverlay, WrongImageTypesAndOptionsAreNamed) {
   const auto error_for = [](const cv::Mat& image, const OverlayOptions& options = {}) {
-    return message_of<std::invalid_argument>([&] { draw_tracking_overlay(image, {}, {}, {}, options); });
+    return test::message_of<std::invalid_argument>([&] { draw_tracking_overlay(image, {}, {}, {}, options); });
   };
   EXPECT_NE(error_for(cv::Mat(10, 10, CV_16UC1)).find("CV_16UC1"), std::string::npos);
   EXPECT_NE(error_for(cv::Mat(10, 10, CV_32FC3)).find("CV_32FC3"), std::string::npos);
@@ -397,7 +387,7 @@ TEST_F(OverlaySinkTest, VideoFramesKeepTheFirstSize) {
   options.video = dir_ / "overlay.avi";
   OverlaySink sink(options);
   sink.write(0, cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(0)));
-  const std::string error = message_of<std::invalid_argument>([&] { sink.write(1, cv::Mat(24, 32, CV_8UC3)); });
+  const std::string error = test::message_of<std::invalid_argument>([&] { sink.write(1, cv::Mat(24, 32, CV_8UC3)); });
   EXPECT_NE(error.find("frame 1 is 32x24 but the video " + options.video.string() + " is 64x48"), std::string::npos)
       << error;
 }
@@ -407,12 +397,12 @@ TEST_F(OverlaySinkTest, FoldersThatCannotBeCreatedAreNamed) {
   std::ofstream(blocker) << "not a folder";
   OverlaySinkOptions options;
   options.directory = blocker / "overlays";
-  const std::string error = message_of<std::runtime_error>([&] { OverlaySink sink(options); });
+  const std::string error = test::message_of<std::runtime_error>([&] { OverlaySink sink(options); });
   EXPECT_NE(error.find("cannot create overlay directory " + options.directory.string()), std::string::npos) << error;
 
   OverlaySinkOptions video_options;
   video_options.video = blocker / "clips" / "overlay.avi";
-  const std::string video_error = message_of<std::runtime_error>([&] { OverlaySink sink(video_options); });
+  const std::string video_error = test::message_of<std::runtime_error>([&] { OverlaySink sink(video_options); });
   EXPECT_NE(video_error.find((blocker / "clips").string()), std::string::npos) << video_error;
 }
 
@@ -421,13 +411,13 @@ TEST_F(OverlaySinkTest, FilesThatCannotBeWrittenAreNamed) {
   options.directory = dir_;
   OverlaySink sink(options);
   fs::create_directories(dir_ / overlay_file_name(5));  // a folder where the image should go
-  const std::string error = message_of<std::runtime_error>([&] { sink.write(5, example_overlay(5)); });
+  const std::string error = test::message_of<std::runtime_error>([&] { sink.write(5, example_overlay(5)); });
   EXPECT_NE(error.find((dir_ / "frame_000005.png").string()), std::string::npos) << error;
 
   OverlaySinkOptions video_options;
   video_options.video = dir_ / "overlay.no_such_container";
   OverlaySink video_sink(video_options);
-  const std::string video_error = message_of<std::runtime_error>([&] { video_sink.write(0, example_overlay(0)); });
+  const std::string video_error = test::message_of<std::runtime_error>([&] { video_sink.write(0, example_overlay(0)); });
   EXPECT_NE(video_error.find("cannot open overlay video " + video_options.video.string()), std::string::npos)
       << video_error;
 }
@@ -436,13 +426,13 @@ TEST_F(OverlaySinkTest, RejectsOverlaysThatAreNotBgrAndBadFrameRates) {
   OverlaySinkOptions options;
   options.directory = dir_;
   OverlaySink sink(options);
-  EXPECT_NE(message_of<std::invalid_argument>([&] { sink.write(0, cv::Mat(4, 4, CV_8UC1)); }).find("CV_8UC1"),
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { sink.write(0, cv::Mat(4, 4, CV_8UC1)); }).find("CV_8UC1"),
             std::string::npos);
-  EXPECT_NE(message_of<std::invalid_argument>([&] { sink.write(0, cv::Mat()); }).find("empty"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { sink.write(0, cv::Mat()); }).find("empty"), std::string::npos);
 
   options.video = dir_ / "overlay.avi";
   options.video_fps = 0.0;
-  EXPECT_NE(message_of<std::invalid_argument>([&] { OverlaySink bad(options); }).find("fps"), std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { OverlaySink bad(options); }).find("fps"), std::string::npos);
 }
 
 TEST_F(OverlaySinkTest, WindowNeedsADisplayAndIsOtherwiseSilentlyLeftOut) {
