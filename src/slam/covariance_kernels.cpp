@@ -15,8 +15,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // Column blocks of four: per measurement column r, two vectors of W's rows i.. and four broadcasts of
 // W(j0..j0+3, r) feed eight independent multiply-adds, so that the loop is bound by arithmetic rather
-// than by loads. Rows below the diagonal block are all computed; the few entries of the block above the
-// diagonal are overwritten by the mirroring at the end.
+// than by loads. Rows below the diagonal block are all computed, so a few entries of the block above the
+// diagonal change too: the upper triangle is left for the caller to mirror.
 void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {
   const hn::ScalableTag<double> d;
   const std::size_t lanes = hn::Lanes(d);
@@ -67,9 +67,6 @@ void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, st
   }
   for (std::size_t j = j0; j < n; ++j) {
     for (std::size_t i = j; i < n; ++i) scalar_entry(i, j);
-  }
-  for (std::size_t j = 1; j < n; ++j) {
-    for (std::size_t i = 0; i < j; ++i) p[i + j * ldp] = p[j + i * ldp];
   }
 }
 

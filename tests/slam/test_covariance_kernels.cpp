@@ -7,12 +7,13 @@
 
 #include <Eigen/Core>
 
+#include "kazeslam/slam/state.hpp"
 #include "slam/covariance_kernels.hpp"
 
 namespace kazeslam::slam {
 namespace {
 
-TEST(CovarianceKernels, SubtractGramMatchesEigenAndStaysSymmetric) {
+TEST(CovarianceKernels, SubtractGramMatchesEigenOnTheLowerTriangle) {
   std::srand(3);  // Eigen's Random() draws from std::rand
   for (const Eigen::Index n : {1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 31, 33, 64, 313}) {
     for (const Eigen::Index k : {1, 2, 3, 50, 100}) {
@@ -30,7 +31,8 @@ TEST(CovarianceKernels, SubtractGramMatchesEigenAndStaysSymmetric) {
       kernels::subtract_gram(p_storage.data(), static_cast<std::size_t>(n), static_cast<std::size_t>(n + 3),
                              w_storage.data(), static_cast<std::size_t>(k), static_cast<std::size_t>(n + 5));
 
-      const Eigen::MatrixXd result = p_storage.topRows(n);
+      Eigen::MatrixXd result = p_storage.topRows(n);
+      mirror_lower_triangle(result);
       EXPECT_LE((result - expected).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()));
       EXPECT_TRUE(result == result.transpose());
       EXPECT_TRUE((p_storage.bottomRows(3).array() == 7.0).all()) << "rows past n are not the matrix's";
