@@ -249,14 +249,11 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
     }
   };
 
+  const auto stop_requested = [stop] { return stop && stop->load(); };
   PipelineSummary summary;
   std::size_t last_index = 0;
-  for (;;) {
-    if (stop && stop->load()) {
-      summary.interrupted = true;
-      break;
-    }
-    std::optional<LoadedFrame> frame = next_frame();
+  while (!stop_requested()) {
+    std::optional<LoadedFrame> frame = next_frame();  // nullopt also when the loader saw the stop
     if (!frame) break;
     last_index = frame->index;
 
@@ -286,7 +283,7 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
     ++summary.tracked;
     on_frame(out);
   }
-  if (stop && stop->load()) summary.interrupted = true;
+  summary.interrupted = stop_requested();
   // Frames reached: all of them at the end of input; up to the last one taken when interrupted.
   summary.frames = summary.interrupted ? (summary.tracked > 0 ? last_index + 1 : 0) : frames;
   reader.reset();
