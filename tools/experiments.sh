@@ -246,35 +246,33 @@ evaluate() {
   }
 }
 
+# One accuracy run per detector and seed on the sequence in DIR: SEQUENCE and EXPOSURE name it in the
+# manifest, NAME in the run files and the log.
+track_every_detector_and_seed() {
+  local sequence=$1 exposure=$2 dir=$3 name=$4 det seed prefix
+  for det in "${DETECTORS[@]}"; do
+    for seed in "${SEED_LIST[@]}"; do
+      prefix="$OUT/runs/${name}_${det}_seed${seed}"
+      note "track $name with $det, seed $seed"
+      run_tracker "$prefix" "$dir" "$det" cpu on 0 --seed "$seed"
+      [[ $RUN_STATUS == ok ]] && evaluate "$dir/groundtruth.txt" "$prefix"
+      manifest_add accuracy "$sequence" "$exposure" "$det" cpu on 0 0 "$seed" "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
+    done
+  done
+}
+
 run_accuracy() {
-  local seq e det dir prefix seed
+  local seq e
   # Every run is made afresh: stale files of an earlier experiment (other seeds) must not linger beside.
   rm -rf "$OUT/runs"
   mkdir -p "$OUT/runs"
   for seq in "${SEQUENCES[@]}"; do
     for e in "${EXPOSURE_LIST[@]}"; do
-      dir=$(render_dir "$seq" "$e")
-      for det in "${DETECTORS[@]}"; do
-        for seed in "${SEED_LIST[@]}"; do
-          prefix="$OUT/runs/${seq}_exp${e}_${det}_seed${seed}"
-          note "track $seq at $e s with $det, seed $seed"
-          run_tracker "$prefix" "$dir" "$det" cpu on 0 --seed "$seed"
-          [[ $RUN_STATUS == ok ]] && evaluate "$dir/groundtruth.txt" "$prefix"
-          manifest_add accuracy "$seq" "$e" "$det" cpu on 0 0 "$seed" "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
-        done
-      done
+      track_every_detector_and_seed "$seq" "$e" "$(render_dir "$seq" "$e")" "${seq}_exp${e}"
     done
   done
   # The 37 real frames: ground truth of the whole fr1_xyz run in the folder; fr1 preset from its name.
-  for det in "${DETECTORS[@]}"; do
-    for seed in "${SEED_LIST[@]}"; do
-      prefix="$OUT/runs/real37_${det}_seed${seed}"
-      note "track the 37 real fr1_xyz frames with $det, seed $seed"
-      run_tracker "$prefix" "$(REAL37)" "$det" cpu on 0 --seed "$seed"
-      [[ $RUN_STATUS == ok ]] && evaluate "$(REAL37)/groundtruth.txt" "$prefix"
-      manifest_add accuracy fr1_xyz_real37 real "$det" cpu on 0 0 "$seed" "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
-    done
-  done
+  track_every_detector_and_seed fr1_xyz_real37 real "$(REAL37)" real37
 }
 
 # ---------------------------------------------------------------- figures
