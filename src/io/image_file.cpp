@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -15,6 +16,14 @@ void write_image(const std::filesystem::path& path, const cv::Mat& image) {
     throw std::runtime_error("cannot write image " + path.string() + ": " + e.what());
   }
   if (!written) throw std::runtime_error("cannot write image " + path.string());
+}
+
+void create_directories(const std::filesystem::path& directory, std::string_view what) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) {
+    throw std::runtime_error("cannot create " + std::string(what) + " " + directory.string() + ": " + error.message());
+  }
 }
 
 }  // namespace kazeslam::io

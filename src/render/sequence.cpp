@@ -9,7 +9,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <utility>
 
 
@@ -47,15 +46,6 @@ void validate(const RenderOptions& options) {
   if (options.max_frames < 0) fail("max frames must be zero (all) or positive");
   if (!(options.max_blur_step_px > 0.0)) fail("max blur step must be positive");
   if (options.max_subframes < 1) fail("max subframes must be at least 1");
-}
-
-void create_output_directories(const fs::path& out_dir) {
-  std::error_code error;
-  fs::create_directories(out_dir / "rgb", error);
-  if (error) {
-    throw std::runtime_error("cannot create output directory " + (out_dir / "rgb").string() + ": " +
-                             error.message());
-  }
 }
 
 // The trajectory's own poses between the first and last frame, and the interpolated pose at every frame
@@ -121,7 +111,7 @@ SequenceSummary render_sequence(const eval::Trajectory& trajectory, const std::v
 
   // The files that do not depend on the images before the long part, so that an unwritable folder fails
   // at once.
-  create_output_directories(out_dir);
+  io::create_directories(out_dir / "rgb", "output directory");
   io::write_calibration_yaml(out_dir / "calibration.yaml", calibration);
   eval::write_tum_trajectory(out_dir / "groundtruth.txt", ground_truth_at(trajectory, frames));
 

@@ -11,7 +11,6 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -219,12 +218,6 @@ void draw_legend(cv::Mat& overlay, const std::vector<LegendEntry>& entries) {
   }
 }
 
-void ensure_directory(const fs::path& directory, const std::string& what) {
-  std::error_code error;
-  fs::create_directories(directory, error);
-  if (error) throw std::runtime_error("cannot create " + what + " " + directory.string() + ": " + error.message());
-}
-
 constexpr const char* kWindowName = "kazeslam tracking";
 const int kVideoCodec = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
 
@@ -301,9 +294,9 @@ std::string overlay_file_name(std::size_t frame) {
 
 OverlaySink::OverlaySink(OverlaySinkOptions options) : options_(std::move(options)) {
   options_.validate();
-  if (!options_.directory.empty()) ensure_directory(options_.directory, "overlay directory");
+  if (!options_.directory.empty()) io::create_directories(options_.directory, "overlay directory");
   if (options_.video.has_parent_path()) {
-    ensure_directory(options_.video.parent_path(), "directory of the overlay video");
+    io::create_directories(options_.video.parent_path(), "directory of the overlay video");
   }
   shows_window_ = options_.window && display_available();
   if (shows_window_) cv::namedWindow(kWindowName, cv::WINDOW_AUTOSIZE);
