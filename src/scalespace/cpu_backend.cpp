@@ -10,8 +10,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_group.h>
 #include <tbb/task_arena.h>
 
 #include "kazeslam/scalespace/stages.hpp"
@@ -96,48 +96,53 @@ class CpuBackend final : public ScaleSpaceBackend {
   void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) override {
     prepare(plan);
     const DetectorOptions& o = plan.options;
-    times.smoothing += timed([&] { filter(image, base_gaussian_, levels_[0].smoothed); });
+    // Each level's response needs only its smoothed image, so it is a task of its own that runs beside
+    // the chain of smoothing, conductances and FED that leads to the next level: the chain is the
+    // critical path, and on the small levels, whose passes are too short to split into bands, the
+    // responses are the only parallelism there is. The hessian stage time is then the sum of the levels'
+    // response times, which overlap the other stages.
+    tbb::task_group responses;
+    std::fill(response_ms_.begin(), response_ms_.end(), 0.0);
+    const auto start_response = [&](std::size_t i) {
+      responses.run([this, &plan, i] { response_ms_[i] = timed([&] { hessian(plan, i); }); });
+    };
+    try {
+      times.smoothing += timed([&] { filter(image, base_gaussian_, levels_[0].smoothed); });
+      start_response(0);
+      times.contrast += timed([&] { contrast_ = contrast_factor(image, o.contrast_percentile, o.contrast_bins); });
 
-    // Each level's response needs only its smoothed image, so it runs beside the rest of the level's work
-    // (while that image is in cache); on the small levels, whose passes are too short to split into
-    // bands, this is the only parallelism there is. Stage times are then the time of each stage's own
-    // branch and overlap.
-    tbb::parallel_invoke([&] { times.hessian += timed([&] { hessian(plan, 0); }); },
-                         [&] {
-                           times.contrast += timed([&] {
-                             contrast_ = contrast_factor(image, o.contrast_percentile, o.contrast_bins);
-                           });
-                         });
+      float k = contrast_;
+      for (std::size_t i = 1; i < plan.level_count(); ++i) {
+        const LevelGeometry& g = plan.levels[i];
+        LevelImages& level = levels_[i];
+        cv::Mat1f start = levels_[i - 1].evolved;
+        times.smoothing += timed([&] {
+          if (plan.starts_octave(i)) {
+            start = start_(cv::Rect(0, 0, g.width, g.height));
+            area_halve(levels_[i - 1].evolved, start);
+            k *= 0.75f;
+          }
+          filter(start, unit_gaussian_, level.smoothed);
+        });
+        start_response(i);
 
-    float k = contrast_;
-    for (std::size_t i = 1; i < plan.level_count(); ++i) {
-      const LevelGeometry& g = plan.levels[i];
-      LevelImages& level = levels_[i];
-      cv::Mat1f start = levels_[i - 1].evolved;
-      times.smoothing += timed([&] {
-        if (plan.starts_octave(i)) {
-          start = start_(cv::Rect(0, 0, g.width, g.height));
-          area_halve(levels_[i - 1].evolved, start);
-          k *= 0.75f;
-        }
-        filter(start, unit_gaussian_, level.smoothed);
-      });
-
-      const cpu::Plane across = padded_plane(conductance_across_, g);
-      const cpu::Plane down = padded_plane(conductance_down_, g);
-      tbb::parallel_invoke([&] { times.hessian += timed([&] { hessian(plan, i); }); },
-                           [&] {
-                             times.conductivity += timed([&] {
-                               for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
-                                 cpu::conductance_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k,
-                                                       o.diffusivity, y0, y1, s, across, down);
-                               });
-                             });
-                             times.diffusion += timed([&] {
-                               diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved);
-                             });
-                           });
+        const cpu::Plane across = padded_plane(conductance_across_, g);
+        const cpu::Plane down = padded_plane(conductance_down_, g);
+        times.conductivity += timed([&] {
+          for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
+            cpu::conductance_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k, o.diffusivity, y0,
+                                  y1, s, across, down);
+          });
+        });
+        times.diffusion += timed([&] { diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved); });
+      }
+    } catch (...) {
+      responses.cancel();
+      responses.wait();
+      throw;
     }
+    responses.wait();
+    for (double ms : response_ms_) times.hessian += ms;
   }
 
   // The candidates were found in compute(), band by band while each band's response was in cache.
@@ -164,7 +169,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::array<std::vector<float>, 4> rows;
     std::vector<const float*> row_pointers;
     std::vector<float> area_row;
-    std::array<std::vector<float>, 2> fed;
+    std::vector<float> fed_ring;
+    std::vector<int> fed_cursors;
     std::array<std::vector<float>, 2> derivatives;
     std::vector<std::uint32_t> maxima;
     std::vector<std::int32_t> bins;
@@ -187,6 +193,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     levels_.assign(plan.level_count(), {});
     evolved_storage_.assign(plan.level_count(), {});
     candidates_.assign(plan.level_count(), {});
+    band_candidates_.assign(plan.level_count(), {});
+    response_ms_.assign(plan.level_count(), 0.0);
     derivatives_.assign(plan.level_count(), {});
     for (std::size_t i = 0; i < plan.level_count(); ++i) {
       const LevelGeometry& g = plan.levels[i];
@@ -291,46 +299,25 @@ class CpuBackend final : public ScaleSpaceBackend {
     });
   }
 
-  // The FED steps of one level from `start` into `result`, temporally blocked: each band of rows loads
-  // its rows plus a halo of one row per step, runs every step in a private buffer (the valid rows shrink
-  // by one per step on sides that are not the image border), and writes back its own rows. One parallel
-  // region per level instead of one per step, and the band stays in cache across the steps. The halo
-  // rows are computed by the same instructions as in the neighbouring band, so the result does not
-  // depend on the banding.
-  // `start` and `result` are padded images (padded_image).
+  // The FED steps of one level from `start` into `result` (padded images, see padded_image), one
+  // cpu::fed_band per band of rows.
   void diffuse(const cv::Mat1f& start, const cpu::Plane& across, const cpu::Plane& down,
                const std::vector<float>& taus, cv::Mat1f& result) {
     const int rows = start.rows;
-    const int cols = start.cols;
-    const int halo = static_cast<int>(taus.size());
-    if (halo == 0) return start.copyTo(result);
-    // Bands at least 8 halos tall keep the redundant halo work under 25%.
-    const int max_bands = std::max(1, rows / (8 * halo));
+    const int steps = static_cast<int>(taus.size());
+    if (steps == 0) return start.copyTo(result);
+    // A band recomputes up to steps - 1 rows of each neighbour's (a triangle over the steps): bands at
+    // least 8 steps tall keep that redundant work under 1/8.
+    const int max_bands = std::max(1, rows / (8 * steps));
     const int bands = std::min(max_bands, 2 * tbb::this_task_arena::max_concurrency());
     tbb::parallel_for(0, bands, [&](int band) {
-      const int begin = rows * band / bands;
-      const int end = rows * (band + 1) / bands;
-      const int first = std::max(0, begin - halo);
-      const int last = std::min(rows, end + halo);
-      // Rows padded by one pixel on each side, which the zero conductances at the border ignore. The pads
-      // hold zeros or values of earlier levels, finite either way, so they need no reset.
-      const std::ptrdiff_t stride = cols + 2;
-      std::array<std::vector<float>, 2>& buffers = scratch_.local().fed;
-      std::array<cpu::Plane, 2> state;
-      for (int b = 0; b < 2; ++b) {
-        buffers[b].resize(static_cast<std::size_t>(last - first) * stride);
-        state[b] = {buffers[b].data() + 1, stride, cols, rows, first};
-      }
-      // The first step reads the start image and the last writes the result, both padded like the buffers.
-      int valid_begin = first;
-      int valid_end = last;
-      for (std::size_t j = 0; j < taus.size(); ++j) {
-        if (valid_begin > 0) ++valid_begin;
-        if (valid_end < rows) --valid_end;
-        const cpu::Plane& from = j == 0 ? plane(start) : state[(j - 1) % 2];
-        const cpu::Plane& to = j + 1 == taus.size() ? plane(result) : state[j % 2];
-        cpu::fed_rows(from, across, down, zero_row_.data(), taus[j], valid_begin, valid_end, rows, to);
-      }
+      ScratchStorage& storage = scratch_.local();
+      storage.fed_ring.resize(std::max<std::size_t>(storage.fed_ring.size(),
+                                                    static_cast<std::size_t>(3 * (steps - 1)) * (start.cols + 2)));
+      storage.fed_cursors.resize(std::max<std::size_t>(storage.fed_cursors.size(), 2 * steps));
+      cpu::fed_band(plane(start), across, down, zero_row_.data(), taus.data(), steps, rows * band / bands,
+                    rows * (band + 1) / bands, rows, {storage.fed_ring.data(), storage.fed_cursors.data()},
+                    plane(result));
     });
   }
 
@@ -356,7 +343,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     const int rows = smoothed.rows;
     const int band_rows = std::max(1, kHessianPixelsPerTask / smoothed.cols);
     const int bands = (rows + band_rows - 1) / band_rows;
-    band_candidates_.resize(std::max<std::size_t>(band_candidates_.size(), bands));
+    std::vector<std::vector<Candidate>>& band_candidates = band_candidates_[i];
+    band_candidates.resize(std::max<std::size_t>(band_candidates.size(), bands));
     tbb::parallel_for(0, bands, [&](int band) {
       const int begin = band * band_rows;
       const int end = std::min(rows, begin + band_rows);
@@ -372,8 +360,8 @@ class CpuBackend final : public ScaleSpaceBackend {
                         local_scratch(), derivative[0], derivative[1], plane(response));
       // The band's inner rows have their 3x3 neighbourhoods in the band; its first and last rows wait for
       // the neighbouring bands.
-      band_candidates_[band].clear();
-      append_maxima(plan, i, begin + 1, end - 1, band_candidates_[band]);
+      band_candidates[band].clear();
+      append_maxima(plan, i, begin + 1, end - 1, band_candidates[band]);
     });
     std::vector<Candidate>& out = candidates_[i];
     out.clear();
@@ -381,7 +369,7 @@ class CpuBackend final : public ScaleSpaceBackend {
       const int begin = band * band_rows;
       const int end = std::min(rows, begin + band_rows);
       append_maxima(plan, i, begin, std::min(begin + 1, end), out);
-      out.insert(out.end(), band_candidates_[band].begin(), band_candidates_[band].end());
+      out.insert(out.end(), band_candidates[band].begin(), band_candidates[band].end());
       if (end - 1 > begin) append_maxima(plan, i, end - 1, end, out);
     }
   }
@@ -424,7 +412,9 @@ class CpuBackend final : public ScaleSpaceBackend {
   cv::Mat1f smoothed_input_;
   tbb::enumerable_thread_specific<ScratchStorage> scratch_;
   std::vector<std::vector<Candidate>> candidates_;
-  std::vector<std::vector<Candidate>> band_candidates_;
+  // Per level, the candidates of each response band (the levels' responses run concurrently).
+  std::vector<std::vector<std::vector<Candidate>>> band_candidates_;
+  std::vector<double> response_ms_;
   float contrast_ = 0.0f;
 };
 

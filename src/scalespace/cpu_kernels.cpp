@@ -259,26 +259,52 @@ void ConductanceRows(const Plane& src, const SeparableKernel& scharr_x, const Se
   }
 }
 
-void FedRows(const Plane& L, const Plane& across, const Plane& down, const float* zero_row, float tau, int y_begin,
-             int y_end, int rows, const Plane& out) {
-  const auto n = static_cast<std::size_t>(L.width);
-  for (int y = y_begin; y < y_end; ++y) {
-    const float* centre = L.row(y);
-    const float* up = L.row(y > 0 ? y - 1 : 0);
-    const float* below = L.row(y + 1 < rows ? y + 1 : rows - 1);
-    const float* a = across.row(y);
-    const float* d_up = y > 0 ? down.row(y - 1) : zero_row;
-    const float* d_down = down.row(y);
-    float* result = out.row(y);
-    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      const auto v = hn::LoadU(d, centre + x);
-      const auto right = hn::Mul(hn::LoadU(d, a + x), hn::Sub(hn::LoadU(d, centre + x + 1), v));
-      const auto left = hn::Mul(hn::LoadU(d, a + x - 1), hn::Sub(v, hn::LoadU(d, centre + x - 1)));
-      const auto south = hn::Mul(hn::LoadU(d, d_down + x), hn::Sub(hn::LoadU(d, below + x), v));
-      const auto north = hn::Mul(hn::LoadU(d, d_up + x), hn::Sub(v, hn::LoadU(d, up + x)));
-      const auto flux = hn::Add(hn::Sub(right, left), hn::Sub(south, north));
-      hn::StoreU(hn::MulAdd(hn::Set(d, tau), flux, v), d, result + x);
-    });
+// One FED step of one row in conductance form (see fed_band); `up`, `below` and `d_up` are the clamped
+// neighbours the caller chose.
+HWY_INLINE void FedRow(const float* centre, const float* up, const float* below, const float* a, const float* d_up,
+                       const float* d_down, float tau, std::size_t n, float* result) {
+  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    const auto v = hn::LoadU(d, centre + x);
+    const auto right = hn::Mul(hn::LoadU(d, a + x), hn::Sub(hn::LoadU(d, centre + x + 1), v));
+    const auto left = hn::Mul(hn::LoadU(d, a + x - 1), hn::Sub(v, hn::LoadU(d, centre + x - 1)));
+    const auto south = hn::Mul(hn::LoadU(d, d_down + x), hn::Sub(hn::LoadU(d, below + x), v));
+    const auto north = hn::Mul(hn::LoadU(d, d_up + x), hn::Sub(v, hn::LoadU(d, up + x)));
+    const auto flux = hn::Add(hn::Sub(right, left), hn::Sub(south, north));
+    hn::StoreU(hn::MulAdd(hn::Set(d, tau), flux, v), d, result + x);
+  });
+}
+
+void FedBand(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
+             int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result) {
+  const auto n = static_cast<std::size_t>(start.width);
+  const std::ptrdiff_t ring_stride = start.width + 2;
+  // Row y of the image after `step` steps (0: the start image): steps in between live in rings of three
+  // rows, which is all the wavefront below keeps of them.
+  const auto row_after = [&](int step, int y) -> float* {
+    if (step == 0) return start.row(y);
+    if (step == steps) return result.row(y);
+    return scratch.ring + ((step - 1) * 3 + y % 3) * ring_stride + 1;
+  };
+  // Step j computes rows [first[j], end[j]): the band's rows plus, for the later steps' needs, one row
+  // more per remaining step on each side that is not the image border.
+  int* next = scratch.cursors - 1;  // next[j]: the next row of step j = 1 .. steps
+  int* end = next + steps;
+  for (int j = 1; j <= steps; ++j) {
+    next[j] = std::max(0, y_begin - (steps - j));
+    end[j] = std::min(rows, y_end + (steps - j));
+  }
+  // Each pass advances every step by at most one row, step j only once step j-1 has the row below it:
+  // step j then trails step j-1 by one or two rows, so three rows per ring suffice.
+  while (next[steps] < end[steps]) {
+    for (int j = 1; j <= steps; ++j) {
+      const int y = next[j];
+      if (y == end[j]) continue;
+      const int y_below = std::min(y + 1, rows - 1);
+      if (j > 1 && next[j - 1] <= y_below) continue;
+      FedRow(row_after(j - 1, y), row_after(j - 1, std::max(y - 1, 0)), row_after(j - 1, y_below), across.row(y),
+             y > 0 ? down.row(y - 1) : zero_row, down.row(y), taus[j - 1], n, row_after(j, y));
+      ++next[j];
+    }
   }
 }
 
@@ -317,7 +343,7 @@ HWY_EXPORT(MagnitudeRows);
 HWY_EXPORT(HistogramRows);
 HWY_EXPORT(HessianRows);
 HWY_EXPORT(ConductanceRows);
-HWY_EXPORT(FedRows);
+HWY_EXPORT(FedBand);
 HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(SimdTarget);
 
@@ -343,9 +369,9 @@ void conductance_rows(const Plane& src, const SeparableKernel& scharr_x, const S
                       const Plane& down) {
   HWY_DYNAMIC_DISPATCH(ConductanceRows)(src, scharr_x, scharr_y, k, diffusivity, y_begin, y_end, scratch, across, down);
 }
-void fed_rows(const Plane& L, const Plane& across, const Plane& down, const float* zero_row, float tau, int y_begin,
-              int y_end, int rows, const Plane& out) {
-  HWY_DYNAMIC_DISPATCH(FedRows)(L, across, down, zero_row, tau, y_begin, y_end, rows, out);
+void fed_band(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
+              int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result) {
+  HWY_DYNAMIC_DISPATCH(FedBand)(start, across, down, zero_row, taus, steps, y_begin, y_end, rows, scratch, result);
 }
 std::size_t local_maxima_row(const float* up, const float* row, const float* down, std::size_t begin,
                              std::size_t end, float threshold, std::uint32_t* out) {

@@ -74,13 +74,26 @@ void conductance_rows(const Plane& src, const SeparableKernel& scharr_x, const S
                       Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,
                       const Plane& down);
 
-// One FED step L -> out on rows [y_begin, y_end) of an image `rows` tall, in conductance form:
+// Work space of fed_band for `steps` steps on rows `width` wide: `ring` holds 3 * (steps - 1) rows of
+// width + 2 floats (finite values), `cursors` 2 * steps ints.
+struct FedScratch {
+  float* ring = nullptr;
+  int* cursors = nullptr;
+};
+
+// All FED steps of one level on the rows [y_begin, y_end) of an image `rows` tall, from `start` into
+// `result`, each step in conductance form:
 // L += tau * (a(x) (L(x+1) - L) - a(x-1) (L - L(x-1)) + b(y) (L(y+1) - L) - b(y-1) (L - L(y-1))).
-// L and `across` must be readable one pixel left and right of each row (finite values; `across` 0 on the
-// left), and `zero_row` stands for b(-1). The conductances are zero across the border, so no pixel needs
-// a special case.
-void fed_rows(const Plane& L, const Plane& across, const Plane& down, const float* zero_row, float tau, int y_begin,
-              int y_end, int rows, const Plane& out);
+// Temporally blocked as a wavefront over the rows: step j computes row y as soon as step j-1 has row
+// y+1, so each intermediate image lives in a ring of three rows and the band's rows are read once and
+// written once, the steps in between staying in L1. The steps beyond the band's rows that its later
+// steps need (one row fewer per step, a triangle) are computed again by the neighbouring band with the
+// same instructions, so the result does not depend on the banding.
+// `start`, `result` and `across` must be readable one pixel left and right of each row (finite values;
+// `across` 0 on the left), and `zero_row` stands for b(-1). The conductances are zero across the
+// border, so no pixel needs a special case.
+void fed_band(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
+              int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result);
 
 // Writes to `out` the x in [begin, end) whose value is above the threshold and strictly above its 8
 // neighbours in the rows up, row and down (readable at begin-1 .. end); returns how many.
