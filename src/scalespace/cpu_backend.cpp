@@ -96,15 +96,19 @@ class CpuBackend final : public ScaleSpaceBackend {
   void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) override {
     prepare(plan);
     const DetectorOptions& o = plan.options;
-    // Each level's response needs only its smoothed image, so it is a task of its own that runs beside
-    // the chain of smoothing, conductances and FED that leads to the next level: the chain is the
-    // critical path, and on the small levels, whose passes are too short to split into bands, the
-    // responses are the only parallelism there is. The hessian stage time is then the sum of the levels'
-    // response times, which overlap the other stages.
+    // Each level's response needs only its smoothed image. On a level large enough to keep every thread
+    // busy with its own bands it runs in the chain of passes (smoothing, response, conductances, FED)
+    // that leads to the next level. A small level's passes are too short to split, so its response is a
+    // task that runs beside the chain, its only parallelism; those tasks are enqueued (taken after the
+    // chain's own bands). The hessian stage time is the sum of the levels' response times, which overlap
+    // the other stages.
     tbb::task_group responses;
     std::fill(response_ms_.begin(), response_ms_.end(), 0.0);
     const auto start_response = [&](std::size_t i) {
-      responses.run([this, &plan, i] { response_ms_[i] = timed([&] { hessian(plan, i); }); });
+      const auto run = [this, &plan, i] { response_ms_[i] = timed([&] { hessian(plan, i); }); };
+      const LevelGeometry& g = plan.levels[i];
+      if (response_bands(g) >= 2 * tbb::this_task_arena::max_concurrency()) return run();
+      tbb::this_task_arena::enqueue(responses.defer(run));
     };
     try {
       times.smoothing += timed([&] { filter(image, base_gaussian_, levels_[0].smoothed); });
@@ -158,14 +162,9 @@ class CpuBackend final : public ScaleSpaceBackend {
   float contrast_factor() const override { return contrast_; }
 
  private:
-  struct Derivatives {
-    OwnedKernel dx;
-    OwnedKernel dy;
-  };
-
   // Per-thread storage behind a cpu::Scratch.
   struct ScratchStorage {
-    std::vector<float> padded;
+    std::array<std::vector<float>, 3> padded;
     std::array<std::vector<float>, 4> rows;
     std::vector<const float*> row_pointers;
     std::vector<float> area_row;
@@ -202,11 +201,9 @@ class CpuBackend final : public ScaleSpaceBackend {
       levels_[i].smoothed = i == 0 ? levels_[0].evolved : cv::Mat1f(g.height, g.width);
       levels_[i].response.create(g.height, g.width);
       const int s = g.derivative_radius;
-      const OwnedTaps smooth(stages::derivative_smoothing_kernel(s));
-      const OwnedTaps diff(stages::derivative_difference_kernel(s));
-      derivatives_[i].dx = {smooth, diff, Border::Reflect101};
-      derivatives_[i].dy = {diff, smooth, Border::Reflect101};
-      max_taps_ = std::max(max_taps_, derivatives_[i].dx.taps());
+      const std::vector<float> smooth = stages::derivative_smoothing_kernel(s);
+      derivatives_[i] = {s, smooth.front(), smooth[s]};
+      max_taps_ = std::max(max_taps_, 2 * s + 1);
     }
     const std::size_t padded_pixels = static_cast<std::size_t>(plan.width + 2) * plan.height;
     conductance_across_.assign(padded_pixels, 0.0f);
@@ -223,12 +220,12 @@ class CpuBackend final : public ScaleSpaceBackend {
     ScratchStorage& s = scratch_.local();
     const int pad = max_taps_ / 2;
     const auto padded_size = static_cast<std::size_t>(width_ + 2 * pad);
-    if (s.padded.size() < padded_size) {
-      s.padded.resize(padded_size);
+    if (s.padded[0].size() < padded_size) {
+      for (auto& r : s.padded) r.resize(padded_size);
       for (auto& r : s.rows) r.resize(width_);
     }
     if (s.row_pointers.size() < static_cast<std::size_t>(max_taps_)) s.row_pointers.resize(max_taps_);
-    return {s.padded.data(), pad, {s.rows[0].data(), s.rows[1].data(), s.rows[2].data(), s.rows[3].data()},
+    return {{s.padded[0].data(), s.padded[1].data(), s.padded[2].data()}, pad, {s.rows[0].data(), s.rows[1].data(), s.rows[2].data(), s.rows[3].data()},
             s.row_pointers.data()};
   }
 
@@ -278,6 +275,11 @@ class CpuBackend final : public ScaleSpaceBackend {
 
   // Area resampling (an exact 2x2 mean when the sizes halve evenly), vertical taps then horizontal.
   void area_halve(const cv::Mat1f& src, cv::Mat1f& dst) {
+    if (src.cols == 2 * dst.cols && src.rows == 2 * dst.rows) {
+      return for_each_band(dst.rows, src.cols, [&](int y0, int y1, const cpu::Scratch&) {
+        cpu::halve_rows(plane(src), y0, y1, plane(dst));
+      });
+    }
     const auto x_taps = stages::area_taps(src.cols, dst.cols);
     const auto y_taps = stages::area_taps(src.rows, dst.rows);
     for_each_band(dst.rows, src.cols, [&](int y0, int y1, const cpu::Scratch&) {
@@ -307,8 +309,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     const int steps = static_cast<int>(taus.size());
     if (steps == 0) return start.copyTo(result);
     // A band recomputes up to steps - 1 rows of each neighbour's (a triangle over the steps): bands at
-    // least 8 steps tall keep that redundant work under 1/8.
-    const int max_bands = std::max(1, rows / (8 * steps));
+    // least 4 steps tall keep that redundant work under 1/4, which splitting more than repays.
+    const int max_bands = std::max(1, rows / (4 * steps));
     const int bands = std::min(max_bands, 2 * tbb::this_task_arena::max_concurrency());
     tbb::parallel_for(0, bands, [&](int band) {
       ScratchStorage& storage = scratch_.local();
@@ -333,21 +335,28 @@ class CpuBackend final : public ScaleSpaceBackend {
 
   // The response of level i in bands of at least kHessianPixelsPerTask pixels, each computing the first
   // derivatives it needs (its rows plus the kernel radius on each side) into band buffers.
+  // Bands of the response of a level: enough to keep every thread busy twice over, but of at least
+  // kPixelsPerTask pixels, since each recomputes the first derivatives of a radius of rows on each side,
+  // and of at most kMaxBandPixels, whose first derivatives stay in L2.
+  static int response_bands(const LevelGeometry& g) {
+    constexpr int kMaxBandPixels = 65536;
+    const int pixels = g.width * g.height;
+    const int for_threads = std::min(pixels / kPixelsPerTask, 2 * tbb::this_task_arena::max_concurrency());
+    return std::max({1, for_threads, (pixels + kMaxBandPixels - 1) / kMaxBandPixels});
+  }
+
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
-    constexpr int kHessianPixelsPerTask = 65536;  // radius 4 costs 8 extra rows per ~100
     const cv::Mat1f& smoothed = levels_[i].smoothed;
     const cv::Mat1f& response = levels_[i].response;
-    const Derivatives& d = derivatives_[i];
     const int radius = plan.levels[i].derivative_radius;
     const auto s = static_cast<float>(radius);
     const int rows = smoothed.rows;
-    const int band_rows = std::max(1, kHessianPixelsPerTask / smoothed.cols);
-    const int bands = (rows + band_rows - 1) / band_rows;
+    const int bands = std::min(rows, response_bands(plan.levels[i]));
     std::vector<std::vector<Candidate>>& band_candidates = band_candidates_[i];
     band_candidates.resize(std::max<std::size_t>(band_candidates.size(), bands));
     tbb::parallel_for(0, bands, [&](int band) {
-      const int begin = band * band_rows;
-      const int end = std::min(rows, begin + band_rows);
+      const int begin = rows * band / bands;
+      const int end = rows * (band + 1) / bands;
       const int first = std::max(0, begin - radius);
       const int last = std::min(rows, end + radius);
       ScratchStorage& storage = scratch_.local();
@@ -356,8 +365,8 @@ class CpuBackend final : public ScaleSpaceBackend {
         storage.derivatives[j].resize(static_cast<std::size_t>(last - first) * smoothed.cols);
         derivative[j] = {storage.derivatives[j].data(), smoothed.cols, smoothed.cols, rows, first};
       }
-      cpu::hessian_rows(plane(smoothed), d.dx.view(), d.dy.view(), radius, s * s * s * s, begin, end,
-                        local_scratch(), derivative[0], derivative[1], plane(response));
+      cpu::hessian_rows(plane(smoothed), derivatives_[i], s * s * s * s, begin, end, local_scratch(), derivative[0],
+                        derivative[1], plane(response));
       // The band's inner rows have their 3x3 neighbourhoods in the band; its first and last rows wait for
       // the neighbouring bands.
       band_candidates[band].clear();
@@ -366,8 +375,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<Candidate>& out = candidates_[i];
     out.clear();
     for (int band = 0; band < bands; ++band) {
-      const int begin = band * band_rows;
-      const int end = std::min(rows, begin + band_rows);
+      const int begin = rows * band / bands;
+      const int end = rows * (band + 1) / bands;
       append_maxima(plan, i, begin, std::min(begin + 1, end), out);
       out.insert(out.end(), band_candidates[band].begin(), band_candidates[band].end());
       if (end - 1 > begin) append_maxima(plan, i, end - 1, end, out);
@@ -399,7 +408,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   OwnedKernel scharr_x_;
   OwnedKernel scharr_y_;
   std::vector<LevelImages> levels_;
-  std::vector<Derivatives> derivatives_;
+  std::vector<cpu::DerivativeKernel> derivatives_;
   std::vector<float> conductance_across_;
   std::vector<float> conductance_down_;
   std::vector<float> zero_row_;

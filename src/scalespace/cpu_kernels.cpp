@@ -119,7 +119,7 @@ HWY_INLINE void SeparableRow(const Plane& src, const SeparableKernel& k, int y, 
     scratch.row_pointers[j] = src.row(stages::border_index(y + k.vertical.offsets[j], src.height, k.border));
   }
   const auto n = static_cast<std::size_t>(src.width);
-  float* mid = scratch.padded + scratch.pad;
+  float* mid = scratch.padded[0] + scratch.pad;
   WeightedSumRows(scratch.row_pointers, k.vertical.weights, k.vertical.count, mid, n);
   ExtendRow(mid, src.width, scratch.pad, k.border);
   TapRow(mid, k.horizontal.offsets, k.horizontal.weights, k.horizontal.count, out, n);
@@ -194,29 +194,94 @@ void HistogramRows(const Plane& magnitude, int y_begin, int y_end, float max_mag
   }
 }
 
-void HessianRows(const Plane& smoothed, const SeparableKernel& dx, const SeparableKernel& dy, int radius,
-                 float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& lx, const Plane& ly,
-                 const Plane& det) {
-  // The second derivatives of rows [y_begin, y_end) read the first derivatives of rows up to `radius`
-  // away (or their mirror images inside the level, which lie in the same range).
-  const int first = y_begin - radius > 0 ? y_begin - radius : 0;
-  const int last = y_end + radius < smoothed.height ? y_end + radius : smoothed.height;
-  for (int y = first; y < last; ++y) {
-    SeparableRow(smoothed, dx, y, scratch, lx.row(y));
-    SeparableRow(smoothed, dy, y, scratch, ly.row(y));
-  }
-  const float* lxx = scratch.rows[0];
-  const float* lxy = scratch.rows[1];
-  const float* lyy = scratch.rows[2];
+void HalveRows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
   for (int y = y_begin; y < y_end; ++y) {
-    SeparableRow(lx, dx, y, scratch, scratch.rows[0]);
-    SeparableRow(lx, dy, y, scratch, scratch.rows[1]);
-    SeparableRow(ly, dy, y, scratch, scratch.rows[2]);
+    const float* upper = src.row(2 * y);
+    const float* lower = src.row(2 * y + 1);
+    float* out = dst.row(y);
+    for_each_block(static_cast<std::size_t>(dst.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      decltype(hn::Zero(d)) upper_even, upper_odd, lower_even, lower_odd;
+      hn::LoadInterleaved2(d, upper + 2 * x, upper_even, upper_odd);
+      hn::LoadInterleaved2(d, lower + 2 * x, lower_even, lower_odd);
+      const auto half = hn::Set(d, 0.5f);
+      // Vertical pairs first, as the general area resampling does.
+      const auto even = hn::Mul(hn::Add(upper_even, lower_even), half);
+      const auto odd = hn::Mul(hn::Add(upper_odd, lower_odd), half);
+      hn::StoreU(hn::Mul(hn::Add(even, odd), half), d, out + x);
+    });
+  }
+}
+
+// The Reflect101 rows y - radius and y + radius of an image `rows` tall.
+HWY_INLINE void MirroredNeighbours(const Plane& p, int y, int radius, const float*& before, const float*& after) {
+  before = p.row(stages::border_index(y - radius, p.height, stages::Border::Reflect101));
+  after = p.row(stages::border_index(y + radius, p.height, stages::Border::Reflect101));
+}
+
+void HessianRows(const Plane& smoothed, const DerivativeKernel& k, float scale, int y_begin, int y_end,
+                 const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det) {
+  const int s = k.radius;
+  const auto n = static_cast<std::size_t>(smoothed.width);
+  const auto edge = [&](auto d) KAZESLAM_LANE_BODY { return hn::Set(d, k.edge); };
+  const auto centre = [&](auto d) KAZESLAM_LANE_BODY { return hn::Set(d, k.centre); };
+  // The smoothing taps (edge, centre, edge) and the difference taps (-1, 0, 1), `s` apart.
+  const auto smooth = [&](auto d, auto before, auto at, auto after)
+                          KAZESLAM_LANE_BODY { return hn::MulAdd(edge(d), hn::Add(before, after), hn::Mul(centre(d), at)); };
+  const auto smooth_along = [&](auto d, const float* row, std::size_t x) KAZESLAM_LANE_BODY {
+    return smooth(d, hn::LoadU(d, row + x - s), hn::LoadU(d, row + x), hn::LoadU(d, row + x + s));
+  };
+  const auto difference_along = [&](auto d, const float* row, std::size_t x)
+                                    KAZESLAM_LANE_BODY { return hn::Sub(hn::LoadU(d, row + x + s), hn::LoadU(d, row + x - s)); };
+  float* vertical[3] = {scratch.padded[0] + scratch.pad, scratch.padded[1] + scratch.pad, scratch.padded[2] + scratch.pad};
+  const auto extend = [&](int count) {
+    for (int i = 0; i < count; ++i) ExtendRow(vertical[i], smoothed.width, s, stages::Border::Reflect101);
+  };
+
+  // Lx = Dx Sy L and Ly = Sx Dy L of rows [y_begin - s, y_end + s) clipped to the level, which the second
+  // derivatives read (or their mirror images inside the level, which lie in the same range). The vertical
+  // taps of both share the loads of the three rows.
+  const int first = std::max(y_begin - s, 0);
+  const int last = std::min(y_end + s, smoothed.height);
+  for (int y = first; y < last; ++y) {
+    const float *before, *after;
+    MirroredNeighbours(smoothed, y, s, before, after);
+    const float* at = smoothed.row(y);
+    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      const auto b = hn::LoadU(d, before + x);
+      const auto a = hn::LoadU(d, after + x);
+      hn::StoreU(smooth(d, b, hn::LoadU(d, at + x), a), d, vertical[0] + x);
+      hn::StoreU(hn::Sub(a, b), d, vertical[1] + x);
+    });
+    extend(2);
+    float* lx_row = lx.row(y);
+    float* ly_row = ly.row(y);
+    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      hn::StoreU(difference_along(d, vertical[0], x), d, lx_row + x);
+      hn::StoreU(smooth_along(d, vertical[1], x), d, ly_row + x);
+    });
+  }
+
+  // Lxx = Dx Sy Lx, Lxy = Sx Dy Lx, Lyy = Sx Dy Ly: their vertical taps first (into padded rows), then the
+  // horizontal taps and the determinant in one sweep.
+  for (int y = y_begin; y < y_end; ++y) {
+    const float *lx_before, *lx_after, *ly_before, *ly_after;
+    MirroredNeighbours(lx, y, s, lx_before, lx_after);
+    MirroredNeighbours(ly, y, s, ly_before, ly_after);
+    const float* lx_at = lx.row(y);
+    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      const auto b = hn::LoadU(d, lx_before + x);
+      const auto a = hn::LoadU(d, lx_after + x);
+      hn::StoreU(smooth(d, b, hn::LoadU(d, lx_at + x), a), d, vertical[0] + x);
+      hn::StoreU(hn::Sub(a, b), d, vertical[1] + x);
+      hn::StoreU(hn::Sub(hn::LoadU(d, ly_after + x), hn::LoadU(d, ly_before + x)), d, vertical[2] + x);
+    });
+    extend(3);
     float* out = det.row(y);
-    for_each_block(static_cast<std::size_t>(lx.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      const auto xy = hn::LoadU(d, lxy + x);
-      const auto value = hn::Sub(hn::Mul(hn::LoadU(d, lxx + x), hn::LoadU(d, lyy + x)), hn::Mul(xy, xy));
-      hn::StoreU(hn::Mul(value, hn::Set(d, scale)), d, out + x);
+    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      const auto xx = difference_along(d, vertical[0], x);
+      const auto xy = smooth_along(d, vertical[1], x);
+      const auto yy = smooth_along(d, vertical[2], x);
+      hn::StoreU(hn::Mul(hn::Sub(hn::Mul(xx, yy), hn::Mul(xy, xy)), hn::Set(d, scale)), d, out + x);
     });
   }
 }
@@ -341,6 +406,7 @@ namespace kazeslam::scalespace::cpu {
 HWY_EXPORT(FilterRows);
 HWY_EXPORT(MagnitudeRows);
 HWY_EXPORT(HistogramRows);
+HWY_EXPORT(HalveRows);
 HWY_EXPORT(HessianRows);
 HWY_EXPORT(ConductanceRows);
 HWY_EXPORT(FedBand);
@@ -359,10 +425,12 @@ void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_ma
                     std::int32_t* bin_row) {
   HWY_DYNAMIC_DISPATCH(HistogramRows)(magnitude, y_begin, y_end, max_magnitude, bins, histogram, bin_row);
 }
-void hessian_rows(const Plane& smoothed, const SeparableKernel& dx, const SeparableKernel& dy, int radius,
-                  float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& lx, const Plane& ly,
-                  const Plane& det) {
-  HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, dx, dy, radius, scale, y_begin, y_end, scratch, lx, ly, det);
+void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
+  HWY_DYNAMIC_DISPATCH(HalveRows)(src, y_begin, y_end, dst);
+}
+void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
+                  const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det) {
+  HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, kernel, scale, y_begin, y_end, scratch, lx, ly, det);
 }
 void conductance_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
                       Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,

@@ -36,10 +36,10 @@ struct SeparableKernel {
   stages::Border border = stages::Border::Replicate;
 };
 
-// Per-thread work space: `padded` holds width + 2*pad floats, each of `rows` width floats, and
+// Per-thread work space: each of `padded` holds width + 2*pad floats, each of `rows` width floats, and
 // `row_pointers` as many pointers as the longest vertical kernel.
 struct Scratch {
-  float* padded = nullptr;
+  float* padded[3] = {nullptr, nullptr, nullptr};
   int pad = 0;
   float* rows[4] = {nullptr, nullptr, nullptr, nullptr};
   const float** row_pointers = nullptr;
@@ -59,13 +59,24 @@ float magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const Se
 void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_magnitude, int bins, long* histogram,
                     std::int32_t* bin_row);
 
+// dst = the 2x2 means of src, which is twice dst's size, for rows [y_begin, y_end) of dst: the area
+// resampling between octaves when the sizes halve evenly, with the same roundings.
+void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst);
+
+// AKAZE's scaled Scharr derivative along one axis: the difference taps (-1, 0, 1) along it and the
+// smoothing taps (edge, centre, edge) across it, `radius` pixels apart, Reflect101 at the border.
+struct DerivativeKernel {
+  int radius = 1;
+  float edge = 0.0f;
+  float centre = 0.0f;
+};
+
 // det = (Dx(Lx) Dy(Ly) - Dy(Lx)^2) * scale with Lx = Dx(smoothed), Ly = Dy(smoothed), for rows
 // [y_begin, y_end). lx and ly are band buffers for the first derivatives of rows
 // [y_begin - radius, y_end + radius) clipped to the level (planes with the level's height, addressed by
-// level row numbers), `radius` the vertical reach of dx and dy.
-void hessian_rows(const Plane& smoothed, const SeparableKernel& dx, const SeparableKernel& dy, int radius,
-                  float scale, int y_begin, int y_end, const Scratch& scratch, const Plane& lx, const Plane& ly,
-                  const Plane& det);
+// level row numbers). Uses the three padded scratch rows, which must have a pad of at least the radius.
+void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
+                  const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det);
 
 // The conductances between neighbours, (c_i + c_j) / 2 with c = g(|(scharr_x * src, scharr_y * src)|^2 / k^2):
 // `across` between x and x+1, `down` between y and y+1, 0 across the borders (`across` must be writable at
