@@ -134,8 +134,7 @@ class CpuBackend final : public ScaleSpaceBackend {
         const cpu::Plane down = padded_plane(conductance_down_, g);
         times.conductivity += timed([&] {
           for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
-            cpu::conductance_rows(plane(level.smoothed), scharr_x_.view(), scharr_y_.view(), k, o.diffusivity, y0,
-                                  y1, s, across, down);
+            cpu::conductance_rows(plane(level.smoothed), cpu::kScharr, k, o.diffusivity, y0, y1, s, across, down);
           });
         });
         times.diffusion += timed([&] { diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved); });
@@ -165,7 +164,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   // Per-thread storage behind a cpu::Scratch.
   struct ScratchStorage {
     std::array<std::vector<float>, 3> padded;
-    std::array<std::vector<float>, 4> rows;
+    std::array<std::vector<float>, 2> rows;
     std::vector<const float*> row_pointers;
     std::vector<float> area_row;
     std::vector<float> fed_ring;
@@ -183,10 +182,6 @@ class CpuBackend final : public ScaleSpaceBackend {
 
     base_gaussian_ = gaussian(plan.base_kernel_size, plan.options.sigma0);
     unit_gaussian_ = gaussian(5, 1.0f);
-    const std::vector<float> scharr_smooth{3.0f, 10.0f, 3.0f};
-    const std::vector<float> scharr_diff{-1.0f, 0.0f, 1.0f};
-    scharr_x_ = {OwnedTaps(scharr_smooth), OwnedTaps(scharr_diff), Border::Reflect101};
-    scharr_y_ = {OwnedTaps(scharr_diff), OwnedTaps(scharr_smooth), Border::Reflect101};
 
     max_taps_ = std::max(base_gaussian_.taps(), unit_gaussian_.taps());
     levels_.assign(plan.level_count(), {});
@@ -225,7 +220,7 @@ class CpuBackend final : public ScaleSpaceBackend {
       for (auto& r : s.rows) r.resize(width_);
     }
     if (s.row_pointers.size() < static_cast<std::size_t>(max_taps_)) s.row_pointers.resize(max_taps_);
-    return {{s.padded[0].data(), s.padded[1].data(), s.padded[2].data()}, pad, {s.rows[0].data(), s.rows[1].data(), s.rows[2].data(), s.rows[3].data()},
+    return {{s.padded[0].data(), s.padded[1].data(), s.padded[2].data()}, pad, {s.rows[0].data(), s.rows[1].data()},
             s.row_pointers.data()};
   }
 
@@ -252,7 +247,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     const float max_magnitude = tbb::parallel_reduce(
         interior, 0.0f,
         [&](const tbb::blocked_range<int>& band, float m) {
-          return std::max(m, cpu::magnitude_rows(plane(smoothed_input_), scharr_x_.view(), scharr_y_.view(),
+          return std::max(m, cpu::magnitude_rows(plane(smoothed_input_), cpu::kScharr,
                                                  band.begin(), band.end(), local_scratch(), plane(magnitude_)));
         },
         [](float a, float b) { return std::max(a, b); });
@@ -405,8 +400,6 @@ class CpuBackend final : public ScaleSpaceBackend {
   int max_taps_ = 1;
   OwnedKernel base_gaussian_;
   OwnedKernel unit_gaussian_;
-  OwnedKernel scharr_x_;
-  OwnedKernel scharr_y_;
   std::vector<LevelImages> levels_;
   std::vector<cpu::DerivativeKernel> derivatives_;
   std::vector<float> conductance_across_;

@@ -130,52 +130,96 @@ void FilterRows(const Plane& src, const SeparableKernel& kernel, int y_begin, in
   for (int y = y_begin; y < y_end; ++y) SeparableRow(src, kernel, y, scratch, dst.row(y));
 }
 
+// 1 / v from the hardware estimate and one Newton step: within a few ulp of the division, and several
+// times its throughput (a 16-lane division occupies the divider for ~10 cycles).
+template <class D, class V>
+HWY_INLINE V Reciprocal(D d, V v) {
+  const V estimate = hn::ApproximateReciprocal(v);
+  return hn::Mul(estimate, hn::NegMulAdd(v, estimate, hn::Set(d, 2.0f)));
+}
+
 template <class D, class V>
 HWY_INLINE V Conductivity(D d, V ratio, Diffusivity diffusivity) {
   const V one = hn::Set(d, 1.0f);
   switch (diffusivity) {
     case Diffusivity::PeronaMalikG1: return hn::Exp(d, hn::Neg(ratio));
-    case Diffusivity::PeronaMalikG2: return hn::Div(one, hn::Add(one, ratio));
+    case Diffusivity::PeronaMalikG2: return Reciprocal(d, hn::Add(one, ratio));
     case Diffusivity::Weickert: {
       // exp(-3.315 / ratio^4) underflows to 0 where the ratio is 0, as in the scalar formula.
       const V r2 = hn::Mul(ratio, ratio);
       const V exponent = hn::Div(hn::Set(d, -3.315f), hn::Mul(r2, r2));
       return hn::Sub(one, hn::Exp(d, hn::Max(exponent, hn::Set(d, -200.0f))));
     }
-    case Diffusivity::Charbonnier: return hn::Div(one, hn::Sqrt(hn::Add(one, ratio)));
+    case Diffusivity::Charbonnier: return Reciprocal(d, hn::Sqrt(hn::Add(one, ratio)));
   }
   return one;
 }
 
-// One row of op(d, gx, gy) over the Scharr gradients of src.
-template <class Op>
-HWY_INLINE void GradientRow(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y,
-                            const Scratch& scratch, float* out, const Op& op) {
-  const float* gx = scratch.rows[0];
-  const float* gy = scratch.rows[1];
-  SeparableRow(src, scharr_x, y, scratch, scratch.rows[0]);
-  SeparableRow(src, scharr_y, y, scratch, scratch.rows[1]);
+// The taps of a DerivativeKernel: smoothing (edge, centre, edge) and difference (-1, 0, 1), on vectors
+// `radius` apart, or along a padded row.
+template <class D, class V>
+HWY_INLINE V Smooth(D d, const DerivativeKernel& k, V before, V at, V after) {
+  return hn::MulAdd(hn::Set(d, k.edge), hn::Add(before, after), hn::Mul(hn::Set(d, k.centre), at));
+}
+template <class D>
+HWY_INLINE hn::VFromD<D> SmoothAlong(D d, const DerivativeKernel& k, const float* row, std::size_t x) {
+  return Smooth(d, k, hn::LoadU(d, row + x - k.radius), hn::LoadU(d, row + x), hn::LoadU(d, row + x + k.radius));
+}
+template <class D>
+HWY_INLINE hn::VFromD<D> DifferenceAlong(D d, const DerivativeKernel& k, const float* row, std::size_t x) {
+  return hn::Sub(hn::LoadU(d, row + x + k.radius), hn::LoadU(d, row + x - k.radius));
+}
+
+// The Reflect101 rows y - radius and y + radius.
+HWY_INLINE void MirroredNeighbours(const Plane& p, int y, int radius, const float*& before, const float*& after) {
+  before = p.row(stages::border_index(y - radius, p.height, stages::Border::Reflect101));
+  after = p.row(stages::border_index(y + radius, p.height, stages::Border::Reflect101));
+}
+
+// The vertical taps of row y of src: smoothing into `smoothed`, difference into `differenced` (both rows
+// padded by at least the radius, which they are extended into), sharing the loads of the three rows.
+HWY_INLINE void VerticalTaps(const Plane& src, const DerivativeKernel& k, int y, float* smoothed, float* differenced) {
+  const float *before, *after;
+  MirroredNeighbours(src, y, k.radius, before, after);
+  const float* at = src.row(y);
   for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-    hn::StoreU(op(d, hn::LoadU(d, gx + x), hn::LoadU(d, gy + x)), d, out + x);
+    const auto b = hn::LoadU(d, before + x);
+    const auto a = hn::LoadU(d, after + x);
+    hn::StoreU(Smooth(d, k, b, hn::LoadU(d, at + x), a), d, smoothed + x);
+    hn::StoreU(hn::Sub(a, b), d, differenced + x);
+  });
+  ExtendRow(smoothed, src.width, k.radius, stages::Border::Reflect101);
+  ExtendRow(differenced, src.width, k.radius, stages::Border::Reflect101);
+}
+
+// Calls op(d, x, dx, dy) along row y of src, with dx = Dx src (smoothing down, difference across) and
+// dy = Dy src for the derivative kernel k. Uses the first two padded scratch rows.
+template <class Op>
+HWY_INLINE void DerivativesRow(const Plane& src, const DerivativeKernel& k, int y, const Scratch& scratch, const Op& op) {
+  float* smoothed = scratch.padded[0] + scratch.pad;
+  float* differenced = scratch.padded[1] + scratch.pad;
+  VerticalTaps(src, k, y, smoothed, differenced);
+  for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    op(d, x, DifferenceAlong(d, k, smoothed, x), SmoothAlong(d, k, differenced, x));
   });
 }
 
-float MagnitudeRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
-                    int y_end, const Scratch& scratch, const Plane& magnitude) {
-  const hn::ScalableTag<float> d;
-  auto maximum = hn::Zero(d);
+float MagnitudeRows(const Plane& src, const DerivativeKernel& scharr, int y_begin, int y_end, const Scratch& scratch,
+                    const Plane& magnitude) {
+  const hn::ScalableTag<float> full;
+  auto maximum = hn::Zero(full);
   const auto n = static_cast<std::size_t>(src.width);
   for (int y = y_begin; y < y_end; ++y) {
     float* out = magnitude.row(y);
-    GradientRow(src, scharr_x, scharr_y, y, scratch, out, [](auto, auto vx, auto vy) KAZESLAM_LANE_BODY {
-      return hn::Sqrt(hn::MulAdd(vx, vx, hn::Mul(vy, vy)));
+    DerivativesRow(src, scharr, y, scratch, [&](auto d, std::size_t x, auto gx, auto gy) KAZESLAM_LANE_BODY {
+      hn::StoreU(hn::Sqrt(hn::MulAdd(gx, gx, hn::Mul(gy, gy))), d, out + x);
     });
     // The maximum over the interior columns 1 .. n-2, as the contrast factor uses.
     std::size_t x = 1;
-    for (; x + hn::Lanes(d) + 1 <= n; x += hn::Lanes(d)) maximum = hn::Max(maximum, hn::LoadU(d, out + x));
-    for (; x + 1 < n; ++x) maximum = hn::Max(maximum, hn::Set(d, out[x]));
+    for (; x + hn::Lanes(full) + 1 <= n; x += hn::Lanes(full)) maximum = hn::Max(maximum, hn::LoadU(full, out + x));
+    for (; x + 1 < n; ++x) maximum = hn::Max(maximum, hn::Set(full, out[x]));
   }
-  return hn::GetLane(hn::MaxOfLanes(d, maximum));
+  return hn::GetLane(hn::MaxOfLanes(full, maximum));
 }
 
 void HistogramRows(const Plane& magnitude, int y_begin, int y_end, float max_magnitude, int bins, long* histogram,
@@ -212,94 +256,58 @@ void HalveRows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
   }
 }
 
-// The Reflect101 rows y - radius and y + radius of an image `rows` tall.
-HWY_INLINE void MirroredNeighbours(const Plane& p, int y, int radius, const float*& before, const float*& after) {
-  before = p.row(stages::border_index(y - radius, p.height, stages::Border::Reflect101));
-  after = p.row(stages::border_index(y + radius, p.height, stages::Border::Reflect101));
-}
-
 void HessianRows(const Plane& smoothed, const DerivativeKernel& k, float scale, int y_begin, int y_end,
                  const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det) {
-  const int s = k.radius;
-  const auto n = static_cast<std::size_t>(smoothed.width);
-  const auto edge = [&](auto d) KAZESLAM_LANE_BODY { return hn::Set(d, k.edge); };
-  const auto centre = [&](auto d) KAZESLAM_LANE_BODY { return hn::Set(d, k.centre); };
-  // The smoothing taps (edge, centre, edge) and the difference taps (-1, 0, 1), `s` apart.
-  const auto smooth = [&](auto d, auto before, auto at, auto after)
-                          KAZESLAM_LANE_BODY { return hn::MulAdd(edge(d), hn::Add(before, after), hn::Mul(centre(d), at)); };
-  const auto smooth_along = [&](auto d, const float* row, std::size_t x) KAZESLAM_LANE_BODY {
-    return smooth(d, hn::LoadU(d, row + x - s), hn::LoadU(d, row + x), hn::LoadU(d, row + x + s));
-  };
-  const auto difference_along = [&](auto d, const float* row, std::size_t x)
-                                    KAZESLAM_LANE_BODY { return hn::Sub(hn::LoadU(d, row + x + s), hn::LoadU(d, row + x - s)); };
-  float* vertical[3] = {scratch.padded[0] + scratch.pad, scratch.padded[1] + scratch.pad, scratch.padded[2] + scratch.pad};
-  const auto extend = [&](int count) {
-    for (int i = 0; i < count; ++i) ExtendRow(vertical[i], smoothed.width, s, stages::Border::Reflect101);
-  };
-
-  // Lx = Dx Sy L and Ly = Sx Dy L of rows [y_begin - s, y_end + s) clipped to the level, which the second
-  // derivatives read (or their mirror images inside the level, which lie in the same range). The vertical
-  // taps of both share the loads of the three rows.
-  const int first = std::max(y_begin - s, 0);
-  const int last = std::min(y_end + s, smoothed.height);
+  // Lx and Ly of rows [y_begin - radius, y_end + radius) clipped to the level, which the second
+  // derivatives read (or their mirror images inside the level, which lie in the same range).
+  const int first = std::max(y_begin - k.radius, 0);
+  const int last = std::min(y_end + k.radius, smoothed.height);
   for (int y = first; y < last; ++y) {
-    const float *before, *after;
-    MirroredNeighbours(smoothed, y, s, before, after);
-    const float* at = smoothed.row(y);
-    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      const auto b = hn::LoadU(d, before + x);
-      const auto a = hn::LoadU(d, after + x);
-      hn::StoreU(smooth(d, b, hn::LoadU(d, at + x), a), d, vertical[0] + x);
-      hn::StoreU(hn::Sub(a, b), d, vertical[1] + x);
-    });
-    extend(2);
     float* lx_row = lx.row(y);
     float* ly_row = ly.row(y);
-    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      hn::StoreU(difference_along(d, vertical[0], x), d, lx_row + x);
-      hn::StoreU(smooth_along(d, vertical[1], x), d, ly_row + x);
+    DerivativesRow(smoothed, k, y, scratch, [&](auto d, std::size_t x, auto dx, auto dy) KAZESLAM_LANE_BODY {
+      hn::StoreU(dx, d, lx_row + x);
+      hn::StoreU(dy, d, ly_row + x);
     });
   }
 
-  // Lxx = Dx Sy Lx, Lxy = Sx Dy Lx, Lyy = Sx Dy Ly: their vertical taps first (into padded rows), then the
+  // Lxx = Dx Lx, Lxy = Dy Lx, Lyy = Dy Ly: the vertical taps first (into padded rows), then the
   // horizontal taps and the determinant in one sweep.
+  float* lx_smoothed = scratch.padded[0] + scratch.pad;
+  float* lx_differenced = scratch.padded[1] + scratch.pad;
+  float* ly_differenced = scratch.padded[2] + scratch.pad;
   for (int y = y_begin; y < y_end; ++y) {
-    const float *lx_before, *lx_after, *ly_before, *ly_after;
-    MirroredNeighbours(lx, y, s, lx_before, lx_after);
-    MirroredNeighbours(ly, y, s, ly_before, ly_after);
-    const float* lx_at = lx.row(y);
-    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      const auto b = hn::LoadU(d, lx_before + x);
-      const auto a = hn::LoadU(d, lx_after + x);
-      hn::StoreU(smooth(d, b, hn::LoadU(d, lx_at + x), a), d, vertical[0] + x);
-      hn::StoreU(hn::Sub(a, b), d, vertical[1] + x);
-      hn::StoreU(hn::Sub(hn::LoadU(d, ly_after + x), hn::LoadU(d, ly_before + x)), d, vertical[2] + x);
+    VerticalTaps(lx, k, y, lx_smoothed, lx_differenced);
+    const float *ly_before, *ly_after;
+    MirroredNeighbours(ly, y, k.radius, ly_before, ly_after);
+    for_each_block(static_cast<std::size_t>(ly.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      hn::StoreU(hn::Sub(hn::LoadU(d, ly_after + x), hn::LoadU(d, ly_before + x)), d, ly_differenced + x);
     });
-    extend(3);
+    ExtendRow(ly_differenced, ly.width, k.radius, stages::Border::Reflect101);
     float* out = det.row(y);
-    for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      const auto xx = difference_along(d, vertical[0], x);
-      const auto xy = smooth_along(d, vertical[1], x);
-      const auto yy = smooth_along(d, vertical[2], x);
+    for_each_block(static_cast<std::size_t>(lx.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      const auto xx = DifferenceAlong(d, k, lx_smoothed, x);
+      const auto xy = SmoothAlong(d, k, lx_differenced, x);
+      const auto yy = SmoothAlong(d, k, ly_differenced, x);
       hn::StoreU(hn::Mul(hn::Sub(hn::Mul(xx, yy), hn::Mul(xy, xy)), hn::Set(d, scale)), d, out + x);
     });
   }
 }
 
-void ConductanceRows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
-                     Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,
-                     const Plane& down) {
+void ConductanceRows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
+                     int y_end, const Scratch& scratch, const Plane& across, const Plane& down) {
   const auto n = static_cast<std::size_t>(src.width);
   const float inv_k2 = 1.0f / (k * k);
   const auto conductivity_row = [&](int y, float* out) {
-    GradientRow(src, scharr_x, scharr_y, y, scratch, out, [&](auto d, auto vx, auto vy) KAZESLAM_LANE_BODY {
-      return Conductivity(d, hn::Mul(hn::MulAdd(vx, vx, hn::Mul(vy, vy)), hn::Set(d, inv_k2)), diffusivity);
+    DerivativesRow(src, scharr, y, scratch, [&](auto d, std::size_t x, auto gx, auto gy) KAZESLAM_LANE_BODY {
+      const auto ratio = hn::Mul(hn::MulAdd(gx, gx, hn::Mul(gy, gy)), hn::Set(d, inv_k2));
+      hn::StoreU(Conductivity(d, ratio, diffusivity), d, out + x);
     });
   };
   const auto half = [](auto d, auto a, auto b) KAZESLAM_LANE_BODY { return hn::Mul(hn::Set(d, 0.5f), hn::Add(a, b)); };
   // c of rows y and y+1 alternate between two scratch rows; the band computes the row below its end
   // once more than its neighbour does, instead of storing the conductivity image.
-  float* c_rows[2] = {scratch.rows[2], scratch.rows[3]};
+  float* c_rows[2] = {scratch.rows[0], scratch.rows[1]};
   conductivity_row(y_begin, c_rows[y_begin % 2]);
   for (int y = y_begin; y < y_end; ++y) {
     const float* c = c_rows[y % 2];
@@ -417,9 +425,9 @@ void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, i
                  const Plane& dst) {
   HWY_DYNAMIC_DISPATCH(FilterRows)(src, kernel, y_begin, y_end, scratch, dst);
 }
-float magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
-                     int y_end, const Scratch& scratch, const Plane& magnitude) {
-  return HWY_DYNAMIC_DISPATCH(MagnitudeRows)(src, scharr_x, scharr_y, y_begin, y_end, scratch, magnitude);
+float magnitude_rows(const Plane& src, const DerivativeKernel& scharr, int y_begin, int y_end, const Scratch& scratch,
+                     const Plane& magnitude) {
+  return HWY_DYNAMIC_DISPATCH(MagnitudeRows)(src, scharr, y_begin, y_end, scratch, magnitude);
 }
 void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_magnitude, int bins, long* histogram,
                     std::int32_t* bin_row) {
@@ -432,10 +440,9 @@ void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float s
                   const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det) {
   HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, kernel, scale, y_begin, y_end, scratch, lx, ly, det);
 }
-void conductance_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
-                      Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,
-                      const Plane& down) {
-  HWY_DYNAMIC_DISPATCH(ConductanceRows)(src, scharr_x, scharr_y, k, diffusivity, y_begin, y_end, scratch, across, down);
+void conductance_rows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
+                      int y_end, const Scratch& scratch, const Plane& across, const Plane& down) {
+  HWY_DYNAMIC_DISPATCH(ConductanceRows)(src, scharr, k, diffusivity, y_begin, y_end, scratch, across, down);
 }
 void fed_band(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
               int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result) {

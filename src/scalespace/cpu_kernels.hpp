@@ -41,7 +41,7 @@ struct SeparableKernel {
 struct Scratch {
   float* padded[3] = {nullptr, nullptr, nullptr};
   int pad = 0;
-  float* rows[4] = {nullptr, nullptr, nullptr, nullptr};
+  float* rows[2] = {nullptr, nullptr};
   const float** row_pointers = nullptr;
 };
 
@@ -49,10 +49,21 @@ struct Scratch {
 void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
                  const Plane& dst);
 
-// magnitude = |(scharr_x * src, scharr_y * src)|; returns the largest value in columns 1 .. width-2 of the
-// rows (the interior the contrast factor uses).
-float magnitude_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, int y_begin,
-                     int y_end, const Scratch& scratch, const Plane& magnitude);
+// AKAZE's scaled Scharr derivative along one axis: the difference taps (-1, 0, 1) along it and the
+// smoothing taps (edge, centre, edge) across it, `radius` pixels apart, Reflect101 at the border.
+struct DerivativeKernel {
+  int radius = 1;
+  float edge = 0.0f;
+  float centre = 0.0f;
+};
+
+// The Scharr derivatives of the gradient magnitude and the conductivity (unnormalised, as AKAZE's).
+inline constexpr DerivativeKernel kScharr{1, 3.0f, 10.0f};
+
+// magnitude = |(Dx src, Dy src)| for the derivative kernel `scharr`; returns the largest value in columns
+// 1 .. width-2 of the rows (the interior the contrast factor uses). Uses two padded scratch rows.
+float magnitude_rows(const Plane& src, const DerivativeKernel& scharr, int y_begin, int y_end, const Scratch& scratch,
+                     const Plane& magnitude);
 
 // Adds columns 1 .. width-2 of the rows to the histogram, bin = int(m * (bins-1) / max_magnitude) as
 // stages::magnitude_bin. bin_row: width scratch integers.
@@ -63,14 +74,6 @@ void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_ma
 // resampling between octaves when the sizes halve evenly, with the same roundings.
 void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst);
 
-// AKAZE's scaled Scharr derivative along one axis: the difference taps (-1, 0, 1) along it and the
-// smoothing taps (edge, centre, edge) across it, `radius` pixels apart, Reflect101 at the border.
-struct DerivativeKernel {
-  int radius = 1;
-  float edge = 0.0f;
-  float centre = 0.0f;
-};
-
 // det = (Dx(Lx) Dy(Ly) - Dy(Lx)^2) * scale with Lx = Dx(smoothed), Ly = Dy(smoothed), for rows
 // [y_begin, y_end). lx and ly are band buffers for the first derivatives of rows
 // [y_begin - radius, y_end + radius) clipped to the level (planes with the level's height, addressed by
@@ -78,12 +81,11 @@ struct DerivativeKernel {
 void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
                   const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det);
 
-// The conductances between neighbours, (c_i + c_j) / 2 with c = g(|(scharr_x * src, scharr_y * src)|^2 / k^2):
-// `across` between x and x+1, `down` between y and y+1, 0 across the borders (`across` must be writable at
-// x = -1, which gets that 0). Uses all four scratch rows.
-void conductance_rows(const Plane& src, const SeparableKernel& scharr_x, const SeparableKernel& scharr_y, float k,
-                      Diffusivity diffusivity, int y_begin, int y_end, const Scratch& scratch, const Plane& across,
-                      const Plane& down);
+// The conductances between neighbours, (c_i + c_j) / 2 with c = g(|(Dx src, Dy src)|^2 / k^2) for the
+// derivative kernel `scharr`: `across` between x and x+1, `down` between y and y+1, 0 across the borders
+// (`across` must be writable at x = -1, which gets that 0). Uses two padded and two plain scratch rows.
+void conductance_rows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
+                      int y_end, const Scratch& scratch, const Plane& across, const Plane& down);
 
 // Work space of fed_band for `steps` steps on rows `width` wide: `ring` holds 3 * (steps - 1) rows of
 // width + 2 floats (finite values), `cursors` 2 * steps ints.
