@@ -169,7 +169,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<float> area_row;
     std::vector<float> fed_ring;
     std::vector<int> fed_cursors;
-    std::array<std::vector<float>, 2> derivatives;
+    std::vector<float> derivative_ring;
     std::vector<std::uint32_t> maxima;
     std::vector<std::int32_t> bins;
   };
@@ -328,17 +328,13 @@ class CpuBackend final : public ScaleSpaceBackend {
     return {buffer.data() + 1, g.width + 2, g.width, g.height, 0};
   }
 
-  // The response of level i in bands of at least kHessianPixelsPerTask pixels, each computing the first
-  // derivatives it needs (its rows plus the kernel radius on each side) into band buffers.
-  // Bands of the response of a level: enough to keep every thread busy twice over, but of at least
-  // kPixelsPerTask pixels, since each recomputes the first derivatives of a radius of rows on each side,
-  // and of at most kMaxBandPixels, whose first derivatives stay in L2.
+  // Bands of the response of a level: enough to keep every thread busy twice over, of at least
+  // kPixelsPerTask pixels, since each recomputes the first derivatives of a radius of rows on each side.
   static int response_bands(const LevelGeometry& g) {
-    constexpr int kMaxBandPixels = 65536;
-    const int pixels = g.width * g.height;
-    const int for_threads = std::min(pixels / kPixelsPerTask, 2 * tbb::this_task_arena::max_concurrency());
-    return std::max({1, for_threads, (pixels + kMaxBandPixels - 1) / kMaxBandPixels});
+    return std::clamp(g.width * g.height / kPixelsPerTask, 1, 2 * tbb::this_task_arena::max_concurrency());
   }
+
+  // The response of level i and its candidates, band by band.
 
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
     const cv::Mat1f& smoothed = levels_[i].smoothed;
@@ -352,16 +348,10 @@ class CpuBackend final : public ScaleSpaceBackend {
     tbb::parallel_for(0, bands, [&](int band) {
       const int begin = rows * band / bands;
       const int end = rows * (band + 1) / bands;
-      const int first = std::max(0, begin - radius);
-      const int last = std::min(rows, end + radius);
-      ScratchStorage& storage = scratch_.local();
-      std::array<cpu::Plane, 2> derivative;
-      for (int j = 0; j < 2; ++j) {
-        storage.derivatives[j].resize(static_cast<std::size_t>(last - first) * smoothed.cols);
-        derivative[j] = {storage.derivatives[j].data(), smoothed.cols, smoothed.cols, rows, first};
-      }
-      cpu::hessian_rows(plane(smoothed), derivatives_[i], s * s * s * s, begin, end, local_scratch(), derivative[0],
-                        derivative[1], plane(response));
+      std::vector<float>& ring = scratch_.local().derivative_ring;
+      ring.resize(std::max<std::size_t>(ring.size(), static_cast<std::size_t>(2 * (2 * radius + 1)) * smoothed.cols));
+      cpu::hessian_rows(plane(smoothed), derivatives_[i], s * s * s * s, begin, end, local_scratch(), ring.data(),
+                        plane(response));
       // The band's inner rows have their 3x3 neighbourhoods in the band; its first and last rows wait for
       // the neighbouring bands.
       band_candidates[band].clear();

@@ -170,26 +170,22 @@ HWY_INLINE hn::VFromD<D> DifferenceAlong(D d, const DerivativeKernel& k, const f
   return hn::Sub(hn::LoadU(d, row + x + k.radius), hn::LoadU(d, row + x - k.radius));
 }
 
-// The Reflect101 rows y - radius and y + radius.
-HWY_INLINE void MirroredNeighbours(const Plane& p, int y, int radius, const float*& before, const float*& after) {
-  before = p.row(stages::border_index(y - radius, p.height, stages::Border::Reflect101));
-  after = p.row(stages::border_index(y + radius, p.height, stages::Border::Reflect101));
-}
+// The rows y - radius and y + radius of an image `rows` tall, mirrored (Reflect101) into it.
+HWY_INLINE int MirroredRow(int y, int rows) { return stages::border_index(y, rows, stages::Border::Reflect101); }
 
-// The vertical taps of row y of src: smoothing into `smoothed`, difference into `differenced` (both rows
-// padded by at least the radius, which they are extended into), sharing the loads of the three rows.
-HWY_INLINE void VerticalTaps(const Plane& src, const DerivativeKernel& k, int y, float* smoothed, float* differenced) {
-  const float *before, *after;
-  MirroredNeighbours(src, y, k.radius, before, after);
-  const float* at = src.row(y);
-  for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+// The vertical taps of a row from its rows `before` and `after` (radius away, mirrored) and `at`:
+// smoothing into `smoothed`, difference into `differenced`, both rows padded by at least the radius and
+// extended into it, sharing the loads of the three rows.
+HWY_INLINE void VerticalTaps(const float* before, const float* at, const float* after, const DerivativeKernel& k,
+                             int width, float* smoothed, float* differenced) {
+  for_each_block(static_cast<std::size_t>(width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
     const auto b = hn::LoadU(d, before + x);
     const auto a = hn::LoadU(d, after + x);
     hn::StoreU(Smooth(d, k, b, hn::LoadU(d, at + x), a), d, smoothed + x);
     hn::StoreU(hn::Sub(a, b), d, differenced + x);
   });
-  ExtendRow(smoothed, src.width, k.radius, stages::Border::Reflect101);
-  ExtendRow(differenced, src.width, k.radius, stages::Border::Reflect101);
+  ExtendRow(smoothed, width, k.radius, stages::Border::Reflect101);
+  ExtendRow(differenced, width, k.radius, stages::Border::Reflect101);
 }
 
 // Calls op(d, x, dx, dy) along row y of src, with dx = Dx src (smoothing down, difference across) and
@@ -198,7 +194,8 @@ template <class Op>
 HWY_INLINE void DerivativesRow(const Plane& src, const DerivativeKernel& k, int y, const Scratch& scratch, const Op& op) {
   float* smoothed = scratch.padded[0] + scratch.pad;
   float* differenced = scratch.padded[1] + scratch.pad;
-  VerticalTaps(src, k, y, smoothed, differenced);
+  VerticalTaps(src.row(MirroredRow(y - k.radius, src.height)), src.row(y),
+               src.row(MirroredRow(y + k.radius, src.height)), k, src.width, smoothed, differenced);
   for_each_block(static_cast<std::size_t>(src.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
     op(d, x, DifferenceAlong(d, k, smoothed, x), SmoothAlong(d, k, differenced, x));
   });
@@ -257,19 +254,27 @@ void HalveRows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
 }
 
 void HessianRows(const Plane& smoothed, const DerivativeKernel& k, float scale, int y_begin, int y_end,
-                 const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det) {
-  // Lx and Ly of rows [y_begin - radius, y_end + radius) clipped to the level, which the second
-  // derivatives read (or their mirror images inside the level, which lie in the same range).
-  const int first = std::max(y_begin - k.radius, 0);
-  const int last = std::min(y_end + k.radius, smoothed.height);
-  for (int y = first; y < last; ++y) {
-    float* lx_row = lx.row(y);
-    float* ly_row = ly.row(y);
-    DerivativesRow(smoothed, k, y, scratch, [&](auto d, std::size_t x, auto dx, auto dy) KAZESLAM_LANE_BODY {
-      hn::StoreU(dx, d, lx_row + x);
-      hn::StoreU(dy, d, ly_row + x);
-    });
-  }
+                 const Scratch& scratch, float* derivative_ring, const Plane& det) {
+  const int rows = smoothed.height;
+  const int width = smoothed.width;
+  // Lx and Ly of the rows y - radius .. y + radius that row y's second derivatives read (mirrored rows
+  // lie in the same window) live in rings of 2 radius + 1 rows, filled just ahead of the rows that read
+  // them, so that they are still in L1.
+  const int ring_rows = 2 * k.radius + 1;
+  const auto lx = [&](int y) { return derivative_ring + static_cast<std::ptrdiff_t>(y % ring_rows) * width; };
+  const auto ly = [&](int y) { return lx(y) + static_cast<std::ptrdiff_t>(ring_rows) * width; };
+  int next_first_derivative = std::max(y_begin - k.radius, 0);
+  const auto first_derivatives_until = [&](int end) {
+    for (; next_first_derivative < end; ++next_first_derivative) {
+      float* lx_row = lx(next_first_derivative);
+      float* ly_row = ly(next_first_derivative);
+      DerivativesRow(smoothed, k, next_first_derivative, scratch,
+                     [&](auto d, std::size_t x, auto dx, auto dy) KAZESLAM_LANE_BODY {
+                       hn::StoreU(dx, d, lx_row + x);
+                       hn::StoreU(dy, d, ly_row + x);
+                     });
+    }
+  };
 
   // Lxx = Dx Lx, Lxy = Dy Lx, Lyy = Dy Ly: the vertical taps first (into padded rows), then the
   // horizontal taps and the determinant in one sweep.
@@ -277,15 +282,19 @@ void HessianRows(const Plane& smoothed, const DerivativeKernel& k, float scale, 
   float* lx_differenced = scratch.padded[1] + scratch.pad;
   float* ly_differenced = scratch.padded[2] + scratch.pad;
   for (int y = y_begin; y < y_end; ++y) {
-    VerticalTaps(lx, k, y, lx_smoothed, lx_differenced);
-    const float *ly_before, *ly_after;
-    MirroredNeighbours(ly, y, k.radius, ly_before, ly_after);
-    for_each_block(static_cast<std::size_t>(ly.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    first_derivatives_until(std::min(y + k.radius + 1, rows));
+    const int before = MirroredRow(y - k.radius, rows);
+    const int after = MirroredRow(y + k.radius, rows);
+    // The first derivatives' scratch rows are free again: VerticalTaps overwrites them only now.
+    VerticalTaps(lx(before), lx(y), lx(after), k, width, lx_smoothed, lx_differenced);
+    const float* ly_before = ly(before);
+    const float* ly_after = ly(after);
+    for_each_block(static_cast<std::size_t>(width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
       hn::StoreU(hn::Sub(hn::LoadU(d, ly_after + x), hn::LoadU(d, ly_before + x)), d, ly_differenced + x);
     });
-    ExtendRow(ly_differenced, ly.width, k.radius, stages::Border::Reflect101);
+    ExtendRow(ly_differenced, width, k.radius, stages::Border::Reflect101);
     float* out = det.row(y);
-    for_each_block(static_cast<std::size_t>(lx.width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    for_each_block(static_cast<std::size_t>(width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
       const auto xx = DifferenceAlong(d, k, lx_smoothed, x);
       const auto xy = SmoothAlong(d, k, lx_differenced, x);
       const auto yy = SmoothAlong(d, k, ly_differenced, x);
@@ -388,6 +397,7 @@ std::size_t LocalMaximaRow(const float* up, const float* row, const float* down,
     const std::size_t x = begin + offset;
     const auto v = hn::LoadU(d, row + x);
     auto is_max = hn::Gt(v, hn::Set(d, threshold));
+    if (hn::AllFalse(d, is_max)) return;  // most of a level is below the threshold
     for (const float* r : {up, row, down}) {
       is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x - 1)));
       is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x + 1)));
@@ -437,8 +447,8 @@ void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
   HWY_DYNAMIC_DISPATCH(HalveRows)(src, y_begin, y_end, dst);
 }
 void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
-                  const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det) {
-  HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, kernel, scale, y_begin, y_end, scratch, lx, ly, det);
+                  const Scratch& scratch, float* derivative_ring, const Plane& det) {
+  HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, kernel, scale, y_begin, y_end, scratch, derivative_ring, det);
 }
 void conductance_rows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
                       int y_end, const Scratch& scratch, const Plane& across, const Plane& down) {

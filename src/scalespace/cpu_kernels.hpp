@@ -75,11 +75,10 @@ void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_ma
 void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst);
 
 // det = (Dx(Lx) Dy(Ly) - Dy(Lx)^2) * scale with Lx = Dx(smoothed), Ly = Dy(smoothed), for rows
-// [y_begin, y_end). lx and ly are band buffers for the first derivatives of rows
-// [y_begin - radius, y_end + radius) clipped to the level (planes with the level's height, addressed by
-// level row numbers). Uses the three padded scratch rows, which must have a pad of at least the radius.
+// [y_begin, y_end). derivative_ring: 2 * (2 * radius + 1) rows of the level's width for the first
+// derivatives. Uses the three padded scratch rows, which must have a pad of at least the radius.
 void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
-                  const Scratch& scratch, const Plane& lx, const Plane& ly, const Plane& det);
+                  const Scratch& scratch, float* derivative_ring, const Plane& det);
 
 // The conductances between neighbours, (c_i + c_j) / 2 with c = g(|(Dx src, Dy src)|^2 / k^2) for the
 // derivative kernel `scharr`: `across` between x and x+1, `down` between y and y+1, 0 across the borders
