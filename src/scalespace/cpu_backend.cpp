@@ -200,9 +200,11 @@ class CpuBackend final : public ScaleSpaceBackend {
       derivatives_[i] = {s, smooth.front(), smooth[s]};
       max_taps_ = std::max(max_taps_, 2 * s + 1);
     }
-    const std::size_t padded_pixels = static_cast<std::size_t>(plan.width + 2) * plan.height;
-    conductance_across_.assign(padded_pixels, 0.0f);
-    conductance_down_.assign(padded_pixels, 0.0f);
+    const std::size_t padded_pixels = static_cast<std::size_t>(cpu::aligned_row_stride(plan.width)) * plan.height;
+    conductance_across_.clear();
+    conductance_down_.clear();
+    cpu::aligned_floats(conductance_across_, padded_pixels);
+    cpu::aligned_floats(conductance_down_, padded_pixels);
     zero_row_.assign(static_cast<std::size_t>(plan.width + 2), 0.0f);
     start_ = padded_image(start_storage_, plan.width, plan.height);
     magnitude_.create(plan.height, plan.width);
@@ -309,23 +311,27 @@ class CpuBackend final : public ScaleSpaceBackend {
     const int bands = std::min(max_bands, 2 * tbb::this_task_arena::max_concurrency());
     tbb::parallel_for(0, bands, [&](int band) {
       ScratchStorage& storage = scratch_.local();
-      storage.fed_ring.resize(std::max<std::size_t>(storage.fed_ring.size(),
-                                                    static_cast<std::size_t>(3 * (steps - 1)) * (start.cols + 2)));
+      float* ring = cpu::aligned_floats(storage.fed_ring, static_cast<std::size_t>(3 * (steps - 1)) *
+                                                             cpu::aligned_row_stride(start.cols));
       storage.fed_cursors.resize(std::max<std::size_t>(storage.fed_cursors.size(), 2 * steps));
       cpu::fed_band(plane(start), across, down, zero_row_.data(), taus.data(), steps, rows * band / bands,
-                    rows * (band + 1) / bands, rows, {storage.fed_ring.data(), storage.fed_cursors.data()},
-                    plane(result));
+                    rows * (band + 1) / bands, rows, {ring, storage.fed_cursors.data()}, plane(result));
     });
   }
 
+  // An image whose rows have the FED's pads and alignment (cpu::aligned_row_stride), zero-filled.
   static cv::Mat1f padded_image(std::vector<float>& storage, int width, int height) {
-    storage.assign(static_cast<std::size_t>(width + 2) * height, 0.0f);
-    return cv::Mat1f(height, width, storage.data() + 1, static_cast<std::size_t>(width + 2) * sizeof(float));
+    const std::ptrdiff_t stride = cpu::aligned_row_stride(width);
+    storage.clear();
+    float* origin = cpu::aligned_floats(storage, static_cast<std::size_t>(stride) * height) + cpu::kRowLead;
+    return cv::Mat1f(height, width, origin, static_cast<std::size_t>(stride) * sizeof(float));
   }
 
-  // A plane of the level's size in `buffer` whose rows have one zero pixel on each side.
+  // A plane of the level's size in `buffer` with the FED's row layout.
   static cpu::Plane padded_plane(std::vector<float>& buffer, const LevelGeometry& g) {
-    return {buffer.data() + 1, g.width + 2, g.width, g.height, 0};
+    const std::ptrdiff_t stride = cpu::aligned_row_stride(g.width);
+    return {cpu::aligned_floats(buffer, static_cast<std::size_t>(stride) * g.height) + cpu::kRowLead, stride, g.width,
+            g.height, 0};
   }
 
   // Bands of the response of a level: enough to keep every thread busy twice over, of at least
@@ -396,7 +402,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   std::vector<float> conductance_down_;
   std::vector<float> zero_row_;
   // The FED reads one pixel beyond each row end of its start image and its result: these images live in
-  // zero-initialised storage with a pad pixel on each side of every row (the FED writes only inside).
+  // zero-initialised storage with the FED's row layout (padded_image; the FED writes only inside).
   std::vector<std::vector<float>> evolved_storage_;
   std::vector<float> start_storage_;
   cv::Mat1f start_;

@@ -359,13 +359,13 @@ HWY_INLINE void FedRow(const float* centre, const float* up, const float* below,
 void FedBand(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
              int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result) {
   const auto n = static_cast<std::size_t>(start.width);
-  const std::ptrdiff_t ring_stride = start.width + 2;
+  const std::ptrdiff_t ring_stride = aligned_row_stride(start.width);
   // Row y of the image after `step` steps (0: the start image): steps in between live in rings of three
   // rows, which is all the wavefront below keeps of them.
   const auto row_after = [&](int step, int y) -> float* {
     if (step == 0) return start.row(y);
     if (step == steps) return result.row(y);
-    return scratch.ring + ((step - 1) * 3 + y % 3) * ring_stride + 1;
+    return scratch.ring + ((step - 1) * 3 + y % 3) * ring_stride + kRowLead;
   };
   // Step j computes rows [first[j], end[j]): the band's rows plus, for the later steps' needs, one row
   // more per remaining step on each side that is not the image border.

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "kazeslam/scalespace/options.hpp"
 #include "kazeslam/scalespace/stages.hpp"
@@ -86,8 +87,20 @@ void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float s
 void conductance_rows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
                       int y_end, const Scratch& scratch, const Plane& across, const Plane& down);
 
-// Work space of fed_band for `steps` steps on rows `width` wide: `ring` holds 3 * (steps - 1) rows of
-// width + 2 floats (finite values), `cursors` 2 * steps ints.
+// The FED reads each row one pixel beyond both ends. Its buffers start every row on a 64-byte boundary
+// (a vector load that straddles two cache lines costs two): row y at origin + y * stride, with origin
+// kRowLead floats into 64-byte-aligned storage, which leaves pads on both sides.
+inline constexpr int kRowLead = 16;
+inline std::ptrdiff_t aligned_row_stride(int width) { return (width + kRowLead + 1 + 15) / 16 * 16; }
+// A 64-byte-aligned pointer into `storage`, grown (zero-filled) to hold `floats` from there on.
+inline float* aligned_floats(std::vector<float>& storage, std::size_t floats) {
+  if (storage.size() < floats + 16) storage.resize(floats + 16, 0.0f);
+  const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
+  return storage.data() + ((64 - address % 64) % 64) / sizeof(float);
+}
+
+// Work space of fed_band for `steps` steps on rows `width` wide: `ring` (64-byte aligned) holds
+// 3 * (steps - 1) * aligned_row_stride(width) floats (finite values), `cursors` 2 * steps ints.
 struct FedScratch {
   float* ring = nullptr;
   int* cursors = nullptr;
