@@ -215,15 +215,16 @@ class CpuBackend final : public ScaleSpaceBackend {
   // The calling thread's scratch, grown to the plan's width and kernel sizes on first use.
   cpu::Scratch local_scratch() {
     ScratchStorage& s = scratch_.local();
+    // Each padded row's pixel 0 on a 64-byte boundary, like the images' rows, so that the vertical taps'
+    // loads and stores do not straddle cache lines.
     const int pad = max_taps_ / 2;
-    const auto padded_size = static_cast<std::size_t>(width_ + 2 * pad);
-    if (s.padded[0].size() < padded_size) {
-      for (auto& r : s.padded) r.resize(padded_size);
-      for (auto& r : s.rows) r.resize(width_);
-    }
+    const int lead = (pad + 15) / 16 * 16;
+    const auto padded_size = static_cast<std::size_t>(lead + width_ + pad);
+    std::array<float*, 3> padded;
+    for (std::size_t i = 0; i < padded.size(); ++i) padded[i] = cpu::aligned_floats(s.padded[i], padded_size) + lead - pad;
+    for (auto& r : s.rows) r.resize(std::max<std::size_t>(r.size(), width_));
     if (s.row_pointers.size() < static_cast<std::size_t>(max_taps_)) s.row_pointers.resize(max_taps_);
-    return {{s.padded[0].data(), s.padded[1].data(), s.padded[2].data()}, pad, {s.rows[0].data(), s.rows[1].data()},
-            s.row_pointers.data()};
+    return {{padded[0], padded[1], padded[2]}, pad, {s.rows[0].data(), s.rows[1].data()}, s.row_pointers.data()};
   }
 
   // Calls band_function(y_begin, y_end, scratch) over bands covering [0, rows).
@@ -354,9 +355,10 @@ class CpuBackend final : public ScaleSpaceBackend {
     tbb::parallel_for(0, bands, [&](int band) {
       const int begin = rows * band / bands;
       const int end = rows * (band + 1) / bands;
-      std::vector<float>& ring = scratch_.local().derivative_ring;
-      ring.resize(std::max<std::size_t>(ring.size(), static_cast<std::size_t>(2 * (2 * radius + 1)) * smoothed.cols));
-      cpu::hessian_rows(plane(smoothed), derivatives_[i], s * s * s * s, begin, end, local_scratch(), ring.data(),
+      float* ring = cpu::aligned_floats(scratch_.local().derivative_ring,
+                                        static_cast<std::size_t>(2 * (2 * radius + 1)) *
+                                            cpu::aligned_row_stride(smoothed.cols));
+      cpu::hessian_rows(plane(smoothed), derivatives_[i], s * s * s * s, begin, end, local_scratch(), ring,
                         plane(response));
       // The band's inner rows have their 3x3 neighbourhoods in the band; its first and last rows wait for
       // the neighbouring bands.

@@ -261,8 +261,9 @@ void HessianRows(const Plane& smoothed, const DerivativeKernel& k, float scale, 
   // lie in the same window) live in rings of 2 radius + 1 rows, filled just ahead of the rows that read
   // them, so that they are still in L1.
   const int ring_rows = 2 * k.radius + 1;
-  const auto lx = [&](int y) { return derivative_ring + static_cast<std::ptrdiff_t>(y % ring_rows) * width; };
-  const auto ly = [&](int y) { return lx(y) + static_cast<std::ptrdiff_t>(ring_rows) * width; };
+  const std::ptrdiff_t stride = aligned_row_stride(width);
+  const auto lx = [&](int y) { return derivative_ring + (y % ring_rows) * stride; };
+  const auto ly = [&](int y) { return lx(y) + ring_rows * stride; };
   int next_first_derivative = std::max(y_begin - k.radius, 0);
   const auto first_derivatives_until = [&](int end) {
     for (; next_first_derivative < end; ++next_first_derivative) {

@@ -76,8 +76,8 @@ void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_ma
 void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst);
 
 // det = (Dx(Lx) Dy(Ly) - Dy(Lx)^2) * scale with Lx = Dx(smoothed), Ly = Dy(smoothed), for rows
-// [y_begin, y_end). derivative_ring: 2 * (2 * radius + 1) rows of the level's width for the first
-// derivatives. Uses the three padded scratch rows, which must have a pad of at least the radius.
+// [y_begin, y_end). derivative_ring (64-byte aligned): 2 * (2 * radius + 1) * aligned_row_stride(width)
+// floats for the first derivatives. Uses the three padded scratch rows, which must have a pad of at least the radius.
 void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
                   const Scratch& scratch, float* derivative_ring, const Plane& det);
 
