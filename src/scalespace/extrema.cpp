@@ -61,28 +61,39 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
   });
   const auto is_kept = [&](std::size_t level, const Candidate& c) { return kept_[level].test(c.x, c.y); };
 
-  // Each level removes the weaker neighbours it has on the level below ...
-  for (std::size_t i = 1; i < n; ++i) {
-    const int ratio = static_cast<int>(plan.levels[i].octave_scale / plan.levels[i - 1].octave_scale);
-    const int r = plan.levels[i].derivative_radius * ratio;
-    for (const Candidate& c : candidates[i]) {
-      if (!is_kept(i, c)) continue;
-      if (const auto below = first_kept_neighbour(kept_[i - 1], c.x * ratio, c.y * ratio, r)) {
-        if (c.response > response(i - 1, *below)) kept_[i - 1].clear(below->x, below->y);
+  // Then each level removes the weaker neighbours it has on the level below, from the bottom up, and
+  // then on the level above, from the top down. In that order, the pass of level i reads its own mask
+  // before any other pass changes it, and changes only its neighbour's mask, which no other pass of the
+  // same sweep reads. So with each level's kept candidates noted before a sweep, its passes run in
+  // parallel and give the sequential result.
+  was_kept_.resize(n);
+  const auto note_kept = [&] {
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+      was_kept_[i].resize(candidates[i].size());
+      for (std::size_t k = 0; k < candidates[i].size(); ++k) was_kept_[i][k] = is_kept(i, candidates[i][k]);
+    });
+  };
+  // Level `from` removes the weaker kept neighbours it has on the adjacent level `to`, searching the
+  // derivative radius of the coarser of the two.
+  const auto thin = [&](std::size_t from, std::size_t to) {
+    const bool down = to < from;
+    const int ratio = static_cast<int>(down ? plan.levels[from].octave_scale / plan.levels[to].octave_scale
+                                            : plan.levels[to].octave_scale / plan.levels[from].octave_scale);
+    const int r = down ? plan.levels[from].derivative_radius * ratio : plan.levels[to].derivative_radius;
+    for (std::size_t k = 0; k < candidates[from].size(); ++k) {
+      if (!was_kept_[from][k]) continue;
+      const Candidate& c = candidates[from][k];
+      const int x = down ? c.x * ratio : c.x / ratio;
+      const int y = down ? c.y * ratio : c.y / ratio;
+      if (const auto rival = first_kept_neighbour(kept_[to], x, y, r)) {
+        if (c.response > response(to, *rival)) kept_[to].clear(rival->x, rival->y);
       }
     }
-  }
-  // ... then, from the top down, on the level above.
-  for (std::size_t i = n - 1; i-- > 0;) {
-    const int ratio = static_cast<int>(plan.levels[i + 1].octave_scale / plan.levels[i].octave_scale);
-    const int r = plan.levels[i + 1].derivative_radius;
-    for (const Candidate& c : candidates[i]) {
-      if (!is_kept(i, c)) continue;
-      if (const auto above = first_kept_neighbour(kept_[i + 1], c.x / ratio, c.y / ratio, r)) {
-        if (c.response > response(i + 1, *above)) kept_[i + 1].clear(above->x, above->y);
-      }
-    }
-  }
+  };
+  note_kept();
+  tbb::parallel_for(std::size_t{1}, n, [&](std::size_t i) { thin(i, i - 1); });
+  note_kept();
+  tbb::parallel_for(std::size_t{0}, n - 1, [&](std::size_t i) { thin(i, i + 1); });
 
   // Sub-pixel refinement, level by level in parallel, concatenated in level order.
   per_level_.resize(n);

@@ -49,8 +49,8 @@ class OccupancyMask {
 };
 
 // The selector keeps one occupancy mask per level across frames; only the touched pixels are reset.
-// Levels are processed in parallel where the reference order allows (same-level suppression, sub-pixel
-// refinement), with results independent of the thread count.
+// Levels are processed in parallel (see select()), with the result of the reference's sequential order
+// whatever the thread count.
 class KeypointSelector {
  public:
   Keypoints select(const ScaleSpacePlan& plan, const ScaleSpaceBackend& backend,
@@ -58,6 +58,7 @@ class KeypointSelector {
 
  private:
   std::vector<OccupancyMask> kept_;
+  std::vector<std::vector<std::uint8_t>> was_kept_;  // per level, per candidate
   std::vector<Keypoints> per_level_;
 };
 
