@@ -130,14 +130,9 @@ class CpuBackend final : public ScaleSpaceBackend {
         });
         start_response(i);
 
-        const cpu::Plane across = padded_plane(conductance_across_, g);
-        const cpu::Plane down = padded_plane(conductance_down_, g);
-        times.conductivity += timed([&] {
-          for_each_band(g.height, g.width, [&](int y0, int y1, const cpu::Scratch& s) {
-            cpu::conductance_rows(plane(level.smoothed), cpu::kScharr, k, o.diffusivity, y0, y1, s, across, down);
-          });
-        });
-        times.diffusion += timed([&] { diffuse(start, across, down, plan.fed_steps[i - 1], level.evolved); });
+        // The conductances are computed inside the FED's sweep (cpu::fed_band): counted as diffusion.
+        const cpu::Conductivities conductivities{plane(level.smoothed), cpu::kScharr, k, o.diffusivity};
+        times.diffusion += timed([&] { diffuse(start, conductivities, plan.fed_steps[i - 1], level.evolved); });
       }
     } catch (...) {
       responses.cancel();
@@ -168,6 +163,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<const float*> row_pointers;
     std::vector<float> area_row;
     std::vector<float> fed_ring;
+    std::vector<float> fed_conductances;
+    std::vector<float> fed_conductivities;
     std::vector<int> fed_cursors;
     std::vector<float> derivative_ring;
     std::vector<std::uint32_t> maxima;
@@ -200,12 +197,7 @@ class CpuBackend final : public ScaleSpaceBackend {
       derivatives_[i] = {s, smooth.front(), smooth[s]};
       max_taps_ = std::max(max_taps_, 2 * s + 1);
     }
-    const std::size_t padded_pixels = static_cast<std::size_t>(cpu::aligned_row_stride(plan.width)) * plan.height;
-    conductance_across_.clear();
-    conductance_down_.clear();
-    cpu::aligned_floats(conductance_across_, padded_pixels);
-    cpu::aligned_floats(conductance_down_, padded_pixels);
-    zero_row_.assign(static_cast<std::size_t>(plan.width + 2), 0.0f);
+    zero_row_.assign(static_cast<std::size_t>(plan.width), 0.0f);
     start_ = padded_image(start_storage_, plan.width, plan.height);
     magnitude_.create(plan.height, plan.width);
     smoothed_input_.create(plan.height, plan.width);
@@ -301,8 +293,8 @@ class CpuBackend final : public ScaleSpaceBackend {
 
   // The FED steps of one level from `start` into `result` (padded images, see padded_image), one
   // cpu::fed_band per band of rows.
-  void diffuse(const cv::Mat1f& start, const cpu::Plane& across, const cpu::Plane& down,
-               const std::vector<float>& taus, cv::Mat1f& result) {
+  void diffuse(const cv::Mat1f& start, const cpu::Conductivities& conductivities, const std::vector<float>& taus,
+               cv::Mat1f& result) {
     const int rows = start.rows;
     const int steps = static_cast<int>(taus.size());
     if (steps == 0) return start.copyTo(result);
@@ -310,13 +302,16 @@ class CpuBackend final : public ScaleSpaceBackend {
     // least 4 steps tall keep that redundant work under 1/4, which splitting more than repays.
     const int max_bands = std::max(1, rows / (4 * steps));
     const int bands = std::min(max_bands, 2 * tbb::this_task_arena::max_concurrency());
+    const auto stride = static_cast<std::size_t>(cpu::aligned_row_stride(start.cols));
     tbb::parallel_for(0, bands, [&](int band) {
       ScratchStorage& storage = scratch_.local();
-      float* ring = cpu::aligned_floats(storage.fed_ring, static_cast<std::size_t>(3 * (steps - 1)) *
-                                                             cpu::aligned_row_stride(start.cols));
       storage.fed_cursors.resize(std::max<std::size_t>(storage.fed_cursors.size(), 2 * steps));
-      cpu::fed_band(plane(start), across, down, zero_row_.data(), taus.data(), steps, rows * band / bands,
-                    rows * (band + 1) / bands, rows, {ring, storage.fed_cursors.data()}, plane(result));
+      const cpu::FedScratch scratch{cpu::aligned_floats(storage.fed_ring, 3 * (steps - 1) * stride),
+                                    cpu::aligned_floats(storage.fed_conductances, 2 * (steps + 2) * stride),
+                                    cpu::aligned_floats(storage.fed_conductivities, 2 * stride), zero_row_.data(),
+                                    storage.fed_cursors.data(), local_scratch()};
+      cpu::fed_band(plane(start), conductivities, taus.data(), steps, rows * band / bands, rows * (band + 1) / bands,
+                    scratch, plane(result));
     });
   }
 
@@ -326,13 +321,6 @@ class CpuBackend final : public ScaleSpaceBackend {
     storage.clear();
     float* origin = cpu::aligned_floats(storage, static_cast<std::size_t>(stride) * height) + cpu::kRowLead;
     return cv::Mat1f(height, width, origin, static_cast<std::size_t>(stride) * sizeof(float));
-  }
-
-  // A plane of the level's size in `buffer` with the FED's row layout.
-  static cpu::Plane padded_plane(std::vector<float>& buffer, const LevelGeometry& g) {
-    const std::ptrdiff_t stride = cpu::aligned_row_stride(g.width);
-    return {cpu::aligned_floats(buffer, static_cast<std::size_t>(stride) * g.height) + cpu::kRowLead, stride, g.width,
-            g.height, 0};
   }
 
   // Bands of the response of a level: enough to keep every thread busy twice over, of at least
@@ -400,8 +388,6 @@ class CpuBackend final : public ScaleSpaceBackend {
   OwnedKernel unit_gaussian_;
   std::vector<LevelImages> levels_;
   std::vector<cpu::DerivativeKernel> derivatives_;
-  std::vector<float> conductance_across_;
-  std::vector<float> conductance_down_;
   std::vector<float> zero_row_;
   // The FED reads one pixel beyond each row end of its start image and its result: these images live in
   // zero-initialised storage with the FED's row layout (padded_image; the FED writes only inside).

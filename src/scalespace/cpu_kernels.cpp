@@ -304,42 +304,22 @@ void HessianRows(const Plane& smoothed, const DerivativeKernel& k, float scale, 
   }
 }
 
-void ConductanceRows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
-                     int y_end, const Scratch& scratch, const Plane& across, const Plane& down) {
-  const auto n = static_cast<std::size_t>(src.width);
-  const float inv_k2 = 1.0f / (k * k);
-  const auto conductivity_row = [&](int y, float* out) {
-    DerivativesRow(src, scharr, y, scratch, [&](auto d, std::size_t x, auto gx, auto gy) KAZESLAM_LANE_BODY {
-      const auto ratio = hn::Mul(hn::MulAdd(gx, gx, hn::Mul(gy, gy)), hn::Set(d, inv_k2));
-      hn::StoreU(Conductivity(d, ratio, diffusivity), d, out + x);
-    });
-  };
+// Row y's conductances from the conductivities c of rows y and y+1 (`c_below` null on the last row):
+// `across` between x and x+1, `down` between y and y+1, (c_i + c_j) / 2, and 0 across the borders
+// (`across` written at x = -1 too, which the FED reads at x = 0).
+HWY_INLINE void ConductanceRow(const float* c, const float* c_below, std::size_t n, float* across, float* down) {
   const auto half = [](auto d, auto a, auto b) KAZESLAM_LANE_BODY { return hn::Mul(hn::Set(d, 0.5f), hn::Add(a, b)); };
-  // c of rows y and y+1 alternate between two scratch rows; the band computes the row below its end
-  // once more than its neighbour does, instead of storing the conductivity image.
-  float* c_rows[2] = {scratch.rows[0], scratch.rows[1]};
-  conductivity_row(y_begin, c_rows[y_begin % 2]);
-  for (int y = y_begin; y < y_end; ++y) {
-    const float* c = c_rows[y % 2];
-    float* right = across.row(y);
-    if (n > 1) {
-      for_each_block(n - 1, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-        hn::StoreU(half(d, hn::LoadU(d, c + x), hn::LoadU(d, c + x + 1)), d, right + x);
-      });
-    }
-    right[-1] = 0.0f;     // no flux across the left border: the FED step reads a(x-1) at x = 0
-    right[n - 1] = 0.0f;  // nor across the right border
-    float* below = down.row(y);
-    if (y + 1 < src.height) {
-      float* c_below = c_rows[(y + 1) % 2];
-      conductivity_row(y + 1, c_below);
-      for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-        hn::StoreU(half(d, hn::LoadU(d, c + x), hn::LoadU(d, c_below + x)), d, below + x);
-      });
-    } else {
-      std::fill(below, below + n, 0.0f);  // no flux across the bottom border
-    }
+  if (n > 1) {
+    for_each_block(n - 1, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      hn::StoreU(half(d, hn::LoadU(d, c + x), hn::LoadU(d, c + x + 1)), d, across + x);
+    });
   }
+  across[-1] = 0.0f;
+  across[n - 1] = 0.0f;
+  if (c_below == nullptr) return std::fill(down, down + n, 0.0f);
+  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    hn::StoreU(half(d, hn::LoadU(d, c + x), hn::LoadU(d, c_below + x)), d, down + x);
+  });
 }
 
 // One FED step of one row in conductance form (see fed_band); `up`, `below` and `d_up` are the clamped
@@ -357,17 +337,36 @@ HWY_INLINE void FedRow(const float* centre, const float* up, const float* below,
   });
 }
 
-void FedBand(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
-             int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result) {
+void FedBand(const Plane& start, const Conductivities& conductivities, const float* taus, int steps, int y_begin,
+             int y_end, const FedScratch& scratch, const Plane& result) {
+  const int rows = start.height;
   const auto n = static_cast<std::size_t>(start.width);
-  const std::ptrdiff_t ring_stride = aligned_row_stride(start.width);
+  const std::ptrdiff_t stride = aligned_row_stride(start.width);
   // Row y of the image after `step` steps (0: the start image): steps in between live in rings of three
   // rows, which is all the wavefront below keeps of them.
   const auto row_after = [&](int step, int y) -> float* {
     if (step == 0) return start.row(y);
     if (step == steps) return result.row(y);
-    return scratch.ring + ((step - 1) * 3 + y % 3) * ring_stride + kRowLead;
+    return scratch.ring + ((step - 1) * 3 + y % 3) * stride + kRowLead;
   };
+  // The conductances of the rows the steps are at (step j trails the first step by j - 1 rows and reads
+  // the row above it) live in a ring of steps + 2 rows each, computed as the first step reaches them, so
+  // that they never go to memory; the conductivities of two rows alternate in two more.
+  const int conductance_rows = steps + 2;
+  const auto across = [&](int y) { return scratch.conductances + (y % conductance_rows) * stride + kRowLead; };
+  const auto down = [&](int y) { return scratch.conductances + (conductance_rows + y % conductance_rows) * stride + kRowLead; };
+  const auto conductivity = [&](int y) { return scratch.conductivities + (y % 2) * stride; };
+  const Plane& smoothed = conductivities.smoothed;
+  const float inv_k2 = 1.0f / (conductivities.k * conductivities.k);
+  const auto compute_conductivity = [&](int y) {
+    float* out = conductivity(y);
+    DerivativesRow(smoothed, conductivities.scharr, y, scratch.derivatives,
+                   [&](auto d, std::size_t x, auto gx, auto gy) KAZESLAM_LANE_BODY {
+                     const auto ratio = hn::Mul(hn::MulAdd(gx, gx, hn::Mul(gy, gy)), hn::Set(d, inv_k2));
+                     hn::StoreU(Conductivity(d, ratio, conductivities.diffusivity), d, out + x);
+                   });
+  };
+
   // Step j computes rows [first[j], end[j]): the band's rows plus, for the later steps' needs, one row
   // more per remaining step on each side that is not the image border.
   int* next = scratch.cursors - 1;  // next[j]: the next row of step j = 1 .. steps
@@ -376,6 +375,16 @@ void FedBand(const Plane& start, const Plane& across, const Plane& down, const f
     next[j] = std::max(0, y_begin - (steps - j));
     end[j] = std::min(rows, y_end + (steps - j));
   }
+  int next_conductance = std::max(next[1] - 1, 0);
+  compute_conductivity(next_conductance);
+  const auto conductances_until = [&](int y_last) {
+    for (; next_conductance <= y_last; ++next_conductance) {
+      const int y = next_conductance;
+      const bool last_row = y + 1 == rows;
+      if (!last_row) compute_conductivity(y + 1);
+      ConductanceRow(conductivity(y), last_row ? nullptr : conductivity(y + 1), n, across(y), down(y));
+    }
+  };
   // Each pass advances every step by at most one row, step j only once step j-1 has the row below it:
   // step j then trails step j-1 by one or two rows, so three rows per ring suffice.
   while (next[steps] < end[steps]) {
@@ -384,8 +393,9 @@ void FedBand(const Plane& start, const Plane& across, const Plane& down, const f
       if (y == end[j]) continue;
       const int y_below = std::min(y + 1, rows - 1);
       if (j > 1 && next[j - 1] <= y_below) continue;
-      FedRow(row_after(j - 1, y), row_after(j - 1, std::max(y - 1, 0)), row_after(j - 1, y_below), across.row(y),
-             y > 0 ? down.row(y - 1) : zero_row, down.row(y), taus[j - 1], n, row_after(j, y));
+      if (j == 1) conductances_until(y);
+      FedRow(row_after(j - 1, y), row_after(j - 1, std::max(y - 1, 0)), row_after(j - 1, y_below), across(y),
+             y > 0 ? down(y - 1) : scratch.zero_row, down(y), taus[j - 1], n, row_after(j, y));
       ++next[j];
     }
   }
@@ -427,7 +437,6 @@ HWY_EXPORT(MagnitudeRows);
 HWY_EXPORT(HistogramRows);
 HWY_EXPORT(HalveRows);
 HWY_EXPORT(HessianRows);
-HWY_EXPORT(ConductanceRows);
 HWY_EXPORT(FedBand);
 HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(SimdTarget);
@@ -451,13 +460,9 @@ void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float s
                   const Scratch& scratch, float* derivative_ring, const Plane& det) {
   HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, kernel, scale, y_begin, y_end, scratch, derivative_ring, det);
 }
-void conductance_rows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
-                      int y_end, const Scratch& scratch, const Plane& across, const Plane& down) {
-  HWY_DYNAMIC_DISPATCH(ConductanceRows)(src, scharr, k, diffusivity, y_begin, y_end, scratch, across, down);
-}
-void fed_band(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
-              int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result) {
-  HWY_DYNAMIC_DISPATCH(FedBand)(start, across, down, zero_row, taus, steps, y_begin, y_end, rows, scratch, result);
+void fed_band(const Plane& start, const Conductivities& conductivities, const float* taus, int steps, int y_begin,
+              int y_end, const FedScratch& scratch, const Plane& result) {
+  HWY_DYNAMIC_DISPATCH(FedBand)(start, conductivities, taus, steps, y_begin, y_end, scratch, result);
 }
 std::size_t local_maxima_row(const float* up, const float* row, const float* down, std::size_t begin,
                              std::size_t end, float threshold, std::uint32_t* out) {

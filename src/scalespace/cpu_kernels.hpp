@@ -81,12 +81,6 @@ void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst);
 void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
                   const Scratch& scratch, float* derivative_ring, const Plane& det);
 
-// The conductances between neighbours, (c_i + c_j) / 2 with c = g(|(Dx src, Dy src)|^2 / k^2) for the
-// derivative kernel `scharr`: `across` between x and x+1, `down` between y and y+1, 0 across the borders
-// (`across` must be writable at x = -1, which gets that 0). Uses two padded and two plain scratch rows.
-void conductance_rows(const Plane& src, const DerivativeKernel& scharr, float k, Diffusivity diffusivity, int y_begin,
-                      int y_end, const Scratch& scratch, const Plane& across, const Plane& down);
-
 // The FED reads each row one pixel beyond both ends. Its buffers start every row on a 64-byte boundary
 // (a vector load that straddles two cache lines costs two): row y at origin + y * stride, with origin
 // kRowLead floats into 64-byte-aligned storage, which leaves pads on both sides.
@@ -99,26 +93,41 @@ inline float* aligned_floats(std::vector<float>& storage, std::size_t floats) {
   return storage.data() + ((64 - address % 64) % 64) / sizeof(float);
 }
 
-// Work space of fed_band for `steps` steps on rows `width` wide: `ring` (64-byte aligned) holds
-// 3 * (steps - 1) * aligned_row_stride(width) floats (finite values), `cursors` 2 * steps ints.
-struct FedScratch {
-  float* ring = nullptr;
-  int* cursors = nullptr;
+// Where fed_band takes its conductances from: c = g(|(Dx smoothed, Dy smoothed)|^2 / k^2) for the
+// derivative kernel `scharr`, and between neighbours (c_i + c_j) / 2, zero across the border.
+struct Conductivities {
+  Plane smoothed;
+  DerivativeKernel scharr;
+  float k = 1.0f;
+  Diffusivity diffusivity = Diffusivity::PeronaMalikG2;
 };
 
-// All FED steps of one level on the rows [y_begin, y_end) of an image `rows` tall, from `start` into
-// `result`, each step in conductance form:
+// Work space of fed_band for `steps` steps on rows `width` wide, with stride = aligned_row_stride(width)
+// and every pointer 64-byte aligned: `ring` 3 * (steps - 1) * stride floats (finite values),
+// `conductances` 2 * (steps + 2) * stride floats, `conductivities` 2 * stride floats, `zero_row` width
+// zeros, `cursors` 2 * steps ints, and `derivatives` a Scratch with two padded rows.
+struct FedScratch {
+  float* ring = nullptr;
+  float* conductances = nullptr;
+  float* conductivities = nullptr;
+  const float* zero_row = nullptr;
+  int* cursors = nullptr;
+  Scratch derivatives;
+};
+
+// All FED steps of one level on the rows [y_begin, y_end) of the level, from `start` into `result`, each
+// step in conductance form:
 // L += tau * (a(x) (L(x+1) - L) - a(x-1) (L - L(x-1)) + b(y) (L(y+1) - L) - b(y-1) (L - L(y-1))).
 // Temporally blocked as a wavefront over the rows: step j computes row y as soon as step j-1 has row
-// y+1, so each intermediate image lives in a ring of three rows and the band's rows are read once and
-// written once, the steps in between staying in L1. The steps beyond the band's rows that its later
-// steps need (one row fewer per step, a triangle) are computed again by the neighbouring band with the
-// same instructions, so the result does not depend on the banding.
-// `start`, `result` and `across` must be readable one pixel left and right of each row (finite values;
-// `across` 0 on the left), and `zero_row` stands for b(-1). The conductances are zero across the
-// border, so no pixel needs a special case.
-void fed_band(const Plane& start, const Plane& across, const Plane& down, const float* zero_row, const float* taus,
-              int steps, int y_begin, int y_end, int rows, const FedScratch& scratch, const Plane& result);
+// y+1, so each intermediate image lives in a ring of three rows, the conductances are computed as the
+// first step reaches their rows and live in a ring too, and the band's rows are read once and written
+// once, everything in between staying in L1. The rows beyond the band's that its later steps need (one
+// row fewer per step, a triangle) are computed again by the neighbouring band with the same
+// instructions, so the result does not depend on the banding. `start` and `result` must be readable one
+// pixel left and right of each row (finite values); the zero conductances at the border mean no pixel
+// needs a special case.
+void fed_band(const Plane& start, const Conductivities& conductivities, const float* taus, int steps, int y_begin,
+              int y_end, const FedScratch& scratch, const Plane& result);
 
 // Writes to `out` the x in [begin, end) whose value is above the threshold and strictly above its 8
 // neighbours in the rows up, row and down (readable at begin-1 .. end); returns how many.
