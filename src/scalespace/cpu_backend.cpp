@@ -97,18 +97,18 @@ class CpuBackend final : public ScaleSpaceBackend {
     prepare(plan);
     const DetectorOptions& o = plan.options;
     // Each level's response needs only its smoothed image. On a level large enough to keep every thread
-    // busy with its own bands it runs in the chain of passes (smoothing, response, conductances, FED)
-    // that leads to the next level. A small level's passes are too short to split, so its response is a
-    // task that runs beside the chain, its only parallelism; those tasks are enqueued (taken after the
-    // chain's own bands). The hessian stage time is the sum of the levels' response times, which overlap
-    // the other stages.
+    // busy with its own bands it runs in the chain of passes (smoothing, response, FED with its
+    // conductances) that leads to the next level. A small level's passes are too short to split, so its
+    // response is a task that runs beside the chain, its only parallelism. (Spawned, not enqueued: TBB
+    // gives an enqueued task a thread of its own even in a one-thread arena.) The hessian stage time is
+    // the sum of the levels' response times, which overlap the other stages.
     tbb::task_group responses;
     std::fill(response_ms_.begin(), response_ms_.end(), 0.0);
     const auto start_response = [&](std::size_t i) {
       const auto run = [this, &plan, i] { response_ms_[i] = timed([&] { hessian(plan, i); }); };
       const LevelGeometry& g = plan.levels[i];
       if (response_bands(g) >= 2 * tbb::this_task_arena::max_concurrency()) return run();
-      tbb::this_task_arena::enqueue(responses.defer(run));
+      responses.run(run);
     };
     try {
       times.smoothing += timed([&] { filter(image, base_gaussian_, levels_[0].smoothed); });
