@@ -1,5 +1,8 @@
-// The cpu backend's independence of the thread count, of repetition and of size changes (its agreement with
-// the reference backend is in test_backend_agreement.cpp).
+// The cpu backend's independence of the thread count, its keeping to a single thread, and its independence
+// of repetition and of size changes (its agreement with the reference backend is in
+// test_backend_agreement.cpp).
+#include <ctime>
+
 #include <gtest/gtest.h>
 
 #include "kazeslam/scalespace/detector.hpp"
@@ -24,6 +27,27 @@ TEST(CpuBackend, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(cv::norm(one.backend().level(i).evolved, many.backend().level(i).evolved, cv::NORM_INF), 0.0);
     EXPECT_EQ(cv::norm(one.backend().level(i).response, many.backend().level(i).response, cv::NORM_INF), 0.0);
   }
+}
+
+double cpu_ms(clockid_t clock) {
+  timespec now{};
+  clock_gettime(clock, &now);
+  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
+}
+
+// A one-thread detector does all its work on the calling thread: what the process's other threads spend
+// meanwhile is only the odd idle spin of earlier tests' workers. (TBB gives a thread of its own to an
+// enqueued task even in a one-thread arena; the backend once ran a tenth of its work on it.)
+TEST(CpuBackend, OneThreadMeansOneThread) {
+  const cv::Mat image = test::textured_image(640, 480);
+  Detector detector({}, BackendKind::Cpu, 1);
+  detector.detect(image);
+  const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
+  const double caller_start = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
+  for (int i = 0; i < 10; ++i) detector.detect(image);
+  const double caller = cpu_ms(CLOCK_THREAD_CPUTIME_ID) - caller_start;
+  const double others = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start - caller;
+  EXPECT_LT(others, 0.05 * caller) << "other threads: " << others << " ms of CPU time, the caller: " << caller;
 }
 
 TEST(CpuBackend, RepeatedAndResizedDetectionsAreIdentical) {
