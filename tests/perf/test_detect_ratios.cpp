@@ -37,10 +37,11 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   Detector cpu({}, BackendKind::Cpu, 1);
   const cv::Ptr<cv::AKAZE> akaze = cv::AKAZE::create();
   std::vector<cv::KeyPoint> akaze_keypoints;
-  // Measured here in 64 runs: 3.27-3.87x, rising with the load: 3.3-3.5x at load 1 to 3, 3.6-3.9x at load
-  // 6 to 7.6, where OpenCV's CPU time grows from 44 to 48 ms and ours from 12.6 to 13 ms. A 30% slower cpu
-  // backend measures at most 3.87 / 1.3 = 2.98x; the floor leaves about 5% on either side.
-  test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread", 3.1, 31},
+  // Measured here (2026-12-14, after the FED wavefront and the fused kernels) in 12 runs, 4 of them with a
+  // busy loop on the other core: 4.64-4.86x (OpenCV 42-44 ms of CPU time, ours 8.7-9.3 ms: more than
+  // its 6.1 ms in a loop of its own, since each round first refills the caches the baseline evicted). A
+  // 30% slower cpu backend measures at most 4.86 / 1.3 = 3.74x; the floor leaves about 10% on either side.
+  test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread", 4.2, 31},
                                     [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
 }
 
@@ -49,9 +50,9 @@ TEST(DetectRatio, CpuAgainstReference) {
   KAZESLAM_SKIP_IF_MISSING(image, test::graf1_path());
   Detector cpu({}, BackendKind::Cpu, 1);
   Detector reference({}, BackendKind::Reference, 1);
-  // Measured here in 59 runs: 11.49-12.94x (load 1.1 to 7.6). A 30% slower cpu backend measures at most
-  // 12.94 / 1.3 = 9.95x; the floor leaves about 7% on either side.
-  test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread", 10.7, 11},
+  // Measured here (2026-12-14) in 12 runs, 4 of them with a busy loop on the other core: 17.24-17.98x. A 30%
+  // slower cpu backend measures at most 17.98 / 1.3 = 13.83x; the floor leaves about 10% on either side.
+  test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread", 15.5, 11},
                                     [&] { cpu.detect(image); }, [&] { reference.detect(image); });
 }
 
