@@ -6,4 +6,4 @@ target_link_libraries(bench_detect PRIVATE kazeslam::scalespace benchmark::bench
 add_executable(bench_filter bench_filter.cpp)
 # The filter world is shared with the perf tests (tests/support/filter_world.hpp).
 target_include_directories(bench_filter PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(bench_filter PRIVATE kazeslam::slam benchmark::benchmark kazeslam_test_warnings)
+target_link_libraries(bench_filter PRIVATE kazeslam::slam benchmark::benchmark opencv_imgproc kazeslam_test_warnings)

@@ -7,6 +7,7 @@ kazeslam_add_module(slam
     propagation.cpp
     inverse_depth.cpp
     covariance_kernels.cpp
+    correlation_kernels.cpp
     measurement.cpp
     feature_init.cpp
     ransac.cpp

@@ -45,10 +45,11 @@ Eigen::Vector2d PinholeCamera::distort(const Eigen::Vector2d& undistorted, Eigen
           y * radial + c.p1 * (r2 + 2.0 * y * y) + 2.0 * c.p2 * x * y};
 }
 
-std::optional<Eigen::Vector2d> PinholeCamera::undistort(const Eigen::Vector2d& distorted, Eigen::Matrix2d* jacobian) const {
+std::optional<Eigen::Vector2d> PinholeCamera::undistort(const Eigen::Vector2d& distorted, Eigen::Matrix2d* jacobian,
+                                                        const Eigen::Vector2d* start) const {
   constexpr int kMaxIterations = 30;
   constexpr double kTolerance = 1e-13;  // normalised units: 1e-10 px at f = 1000
-  Eigen::Vector2d estimate = distorted;
+  Eigen::Vector2d estimate = start != nullptr ? *start : distorted;
   Eigen::Matrix2d distort_jacobian;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     const Eigen::Vector2d residual = distort(estimate, &distort_jacobian) - distorted;
@@ -76,6 +77,15 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& poi
     *jacobian = Eigen::Vector2d(c.fx, c.fy).asDiagonal() * distort_jacobian * d_normalised;
   }
   return Eigen::Vector2d(c.fx * distorted.x() + c.cx, c.fy * distorted.y() + c.cy);
+}
+
+std::optional<Eigen::Vector3d> PinholeCamera::back_project_near(const Eigen::Vector2d& pixel, const Eigen::Vector3d& near) const {
+  const auto& c = calibration_;
+  const Eigen::Vector2d start = near.head<2>() / near.z();
+  const std::optional<Eigen::Vector2d> normalised =
+      undistort(Eigen::Vector2d((pixel.x() - c.cx) / c.fx, (pixel.y() - c.cy) / c.fy), nullptr, &start);
+  if (!normalised) return std::nullopt;
+  return Eigen::Vector3d(normalised->x(), normalised->y(), 1.0);
 }
 
 std::optional<Eigen::Vector3d> PinholeCamera::back_project(const Eigen::Vector2d& pixel, Eigen::Matrix<double, 3, 2>* jacobian) const {

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
 #include "kazeslam/slam/measurement.hpp"
+#include "slam/correlation_kernels.hpp"
 
 namespace kazeslam::slam {
 
@@ -73,10 +75,17 @@ std::optional<cv::Mat1f> predict_template(const StoredPatch& patch, const Eigen:
   const int half = template_size / 2;
   const double stored_half = (patch.pixels.cols - 1) / 2.0;
   cv::Mat1f map_x(template_size, template_size), map_y(template_size, template_size);
+  // Each template pixel's ray starts the undistortion of the next one (and a row's first, of the row below).
+  std::optional<Eigen::Vector3d> row_start = camera.back_project(predicted_pixel - Eigen::Vector2d(half, half));
+  if (!row_start) return std::nullopt;
   for (int dy = -half; dy <= half; ++dy) {
+    Eigen::Vector3d near = *row_start;
     for (int dx = -half; dx <= half; ++dx) {
-      const std::optional<Eigen::Vector2d> image =
-          map_to_initial_view(predicted_pixel + Eigen::Vector2d(dx, dy), *homography, camera);
+      const std::optional<Eigen::Vector3d> ray = camera.back_project_near(predicted_pixel + Eigen::Vector2d(dx, dy), near);
+      if (!ray) return std::nullopt;
+      near = *ray;
+      if (dx == -half) row_start = *ray;
+      const std::optional<Eigen::Vector2d> image = camera.project(*homography * *ray);
       if (!image) return std::nullopt;
       // Offset within the stored patch, relative to its centre pixel.
       const Eigen::Vector2d in_patch = *image - *centre_image + Eigen::Vector2d::Constant(stored_half);
@@ -104,6 +113,58 @@ double parabola_peak(float before, float at, float after) {
 
 }  // namespace
 
+cv::Mat1f zncc_scores(const cv::Mat1f& region, const cv::Mat1f& templ) {
+  const int size = templ.rows;
+  const int rows = region.rows - size + 1;
+  const int cols = region.cols - size + 1;
+  const auto n = static_cast<double>(size) * size;
+  // With a zero-mean template the cross term needs no window mean: sum T' I = sum T' (I - mean I).
+  const float template_mean = static_cast<float>(cv::mean(templ)[0]);
+  cv::Mat1f centred(size, size);
+  double template_energy = 0.0;
+  for (int r = 0; r < size; ++r) {
+    for (int c = 0; c < size; ++c) {
+      centred(r, c) = templ(r, c) - template_mean;
+      template_energy += static_cast<double>(centred(r, c)) * centred(r, c);
+    }
+  }
+  cv::Mat1f scores(rows, cols);
+  kernels::correlate(region.ptr<float>(), region.step1(), centred.ptr<float>(), size, rows, cols, scores.ptr<float>(),
+                     scores.step1());
+
+  // The windows' sums of (I - sum I / n)^2 = sum I^2 - (sum I)^2 / n, from sums of I and I^2 running down
+  // the columns and then along the rows, in double so that the difference keeps its digits on flat windows.
+  cv::Mat1f variance(rows, cols);
+  std::vector<double> column_sum(region.cols, 0.0), column_squares(region.cols, 0.0);
+  const auto add_row = [&](int y, double sign) {
+    const float* row = region[y];
+    for (int x = 0; x < region.cols; ++x) {
+      column_sum[x] += sign * row[x];
+      column_squares[x] += sign * static_cast<double>(row[x]) * row[x];
+    }
+  };
+  for (int y = 0; y < size - 1; ++y) add_row(y, 1.0);
+  for (int y = 0; y < rows; ++y) {
+    add_row(y + size - 1, 1.0);
+    double sum = 0.0, squares = 0.0;
+    for (int x = 0; x < size - 1; ++x) {
+      sum += column_sum[x];
+      squares += column_squares[x];
+    }
+    for (int x = 0; x < cols; ++x) {
+      sum += column_sum[x + size - 1];
+      squares += column_squares[x + size - 1];
+      variance(y, x) = static_cast<float>(std::max(squares - sum * sum / n, 0.0));
+      sum -= column_sum[x];
+      squares -= column_squares[x];
+    }
+    add_row(y, -1.0);
+  }
+  kernels::normalise_scores(scores.ptr<float>(), variance.ptr<float>(), scores.total(),
+                            static_cast<float>(template_energy));
+  return scores;
+}
+
 std::optional<CorrelationPeak> search_template(const cv::Mat& image, const cv::Mat1f& templ, const Eigen::Vector2d& centre,
                                                const Eigen::Matrix2d& s, double chi2, double min_correlation) {
   const int half = templ.cols / 2;
@@ -119,8 +180,7 @@ std::optional<CorrelationPeak> search_template(const cv::Mat& image, const cv::M
 
   cv::Mat1f region;
   image(cv::Rect(x0 - half, y0 - half, x1 - x0 + 2 * half + 1, y1 - y0 + 2 * half + 1)).convertTo(region, CV_32F);
-  cv::Mat1f scores;
-  cv::matchTemplate(region, templ, scores, cv::TM_CCOEFF_NORMED);
+  const cv::Mat1f scores = zncc_scores(region, templ);
 
   int best_row = -1, best_col = -1;
   float best = -2.0f;

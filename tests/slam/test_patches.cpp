@@ -1,6 +1,6 @@
 // Active search on rendered views of a textured plane: the warped template of a feature is found at the
 // feature's true projection within half a pixel after a known camera motion; warping is what makes a
-// rolled view match; the search stays inside the gate.
+// rolled view match; the search stays inside the gate; its correlation is OpenCV's.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -88,6 +88,27 @@ class PatchSearch : public ::testing::Test {
                                    kChiSquare95TwoDof, 0.8)};
   }
 };
+
+// The search's own ZNCC against OpenCV's TM_CCOEFF_NORMED, for regions narrower and wider than every
+// vector width (1 to 64 positions a row) and a window that is flat.
+TEST(ZnccScores, MatchOpenCvsNormalisedCorrelation) {
+  cv::RNG rng(5);
+  for (const int cols : {1, 3, 4, 5, 8, 9, 16, 17, 33, 64}) {
+    cv::Mat1f region(9 + 12, cols + 12), templ(13, 13);
+    rng.fill(region, cv::RNG::UNIFORM, 0.0, 255.0);
+    rng.fill(templ, cv::RNG::UNIFORM, 0.0, 255.0);
+    cv::Mat1f expected;
+    cv::matchTemplate(region, templ, expected, cv::TM_CCOEFF_NORMED);
+    const cv::Mat1f scores = zncc_scores(region, templ);
+    ASSERT_EQ(scores.size(), expected.size());
+    EXPECT_LT(cv::norm(scores, expected, cv::NORM_INF), 1e-5) << cols << " positions a row";
+  }
+  cv::Mat1f flat(13, 14, 80.0f), templ(13, 13);
+  rng.fill(templ, cv::RNG::UNIFORM, 0.0, 255.0);
+  const cv::Mat1f scores = zncc_scores(flat, templ);
+  EXPECT_EQ(scores(0, 0), 0.0f);
+  EXPECT_EQ(scores(0, 1), 0.0f);
+}
 
 TEST_F(PatchSearch, WarpedPatchIsFoundAtTheProjectionAfterAKnownMotion) {
   const CameraPose second = test::pose_from(Eigen::Vector3d(0.25, -0.1, 0.2), 0.12, -0.08);

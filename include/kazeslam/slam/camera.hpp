@@ -24,10 +24,11 @@ class PinholeCamera {
   // Undistorted normalised coordinates (x/z, y/z) -> distorted ones; `jacobian` gets d distorted / d undistorted.
   Eigen::Vector2d distort(const Eigen::Vector2d& undistorted, Eigen::Matrix2d* jacobian = nullptr) const;
 
-  // The inverse of distort() by Newton's method from the distorted point itself; `jacobian` gets
-  // d undistorted / d distorted, the inverse of distort()'s Jacobian at the solution. Nothing when the
-  // iteration does not converge (points beyond the fold of a strongly distorting model).
-  std::optional<Eigen::Vector2d> undistort(const Eigen::Vector2d& distorted, Eigen::Matrix2d* jacobian = nullptr) const;
+  // The inverse of distort() by Newton's method from `start` (default: the distorted point itself);
+  // `jacobian` gets d undistorted / d distorted, the inverse of distort()'s Jacobian at the solution.
+  // Nothing when the iteration does not converge (points beyond the fold of a strongly distorting model).
+  std::optional<Eigen::Vector2d> undistort(const Eigen::Vector2d& distorted, Eigen::Matrix2d* jacobian = nullptr,
+                                           const Eigen::Vector2d* start = nullptr) const;
 
   // Camera-frame point -> pixel; `jacobian` gets d pixel / d point (2x3). Nothing for points with z <= 0
   // or where the distortion model folds over (its Jacobian is not positive definite in orientation).
@@ -35,6 +36,9 @@ class PinholeCamera {
 
   // Pixel -> the ray (x, y, 1) through it in the camera frame; `jacobian` gets d ray / d pixel (3x2).
   std::optional<Eigen::Vector3d> back_project(const Eigen::Vector2d& pixel, Eigen::Matrix<double, 3, 2>* jacobian = nullptr) const;
+  // The same ray, with the undistortion started at the ray `near` of a neighbouring pixel: about half the
+  // Newton iterations, for a grid of nearby pixels (the warped template of a patch).
+  std::optional<Eigen::Vector3d> back_project_near(const Eigen::Vector2d& pixel, const Eigen::Vector3d& near) const;
 
   // Inside [margin, width - 1 - margin] x [margin, height - 1 - margin].
   bool in_image(const Eigen::Vector2d& pixel, double margin = 0.0) const;

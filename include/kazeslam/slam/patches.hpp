@@ -48,6 +48,11 @@ struct CorrelationPeak {
   double correlation = 0.0;
 };
 
+// The zero-mean normalised cross-correlation (cv::matchTemplate's TM_CCOEFF_NORMED) of the square
+// `templ` at every position of `region` ((region.rows - templ.rows + 1) x (region.cols - templ.cols + 1)
+// scores in [-1, 1]; 0 where the window is flat).
+cv::Mat1f zncc_scores(const cv::Mat1f& region, const cv::Mat1f& templ);
+
 // The best ZNCC position of `templ` (odd size, CV_32F) in the grey 8-bit `image` among the integer
 // positions whose innovation from `centre` lies inside nu^T S^-1 nu < chi2; nothing when no position
 // reaches `min_correlation`.
