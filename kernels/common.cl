@@ -16,7 +16,12 @@ typedef JOIN(float, VECTOR_WIDTH) floatv;
 typedef JOIN(int, VECTOR_WIDTH) intv;
 typedef JOIN(uint, VECTOR_WIDTH) uintv;
 #define load(p) JOIN(vload, VECTOR_WIDTH)(0, p)
-#define store(value, p) JOIN(vstore, VECTOR_WIDTH)(value, 0, p)
+// Stores of a work-item's vector to pixel x of a row, x a multiple of VECTOR_WIDTH: aligned (see
+// layout_t), so a plain vector store. PoCL 3.1 splits a vstore16 into three stores of 16, 16 and 32
+// bytes; the vector assignment is one.
+#define store(value, p) (*(__global floatv*)(p) = (value))
+// Stores at other columns (the right margin of a row whose width is not a multiple of VECTOR_WIDTH).
+#define store_unaligned(value, p) JOIN(vstore, VECTOR_WIDTH)(value, 0, p)
 #define as_uintv JOIN(as_uint, VECTOR_WIDTH)
 #if VECTOR_WIDTH == 4
 #define LANES ((intv)(0, 1, 2, 3))
@@ -41,10 +46,11 @@ INLINE uint horizontal_max(uintv v) {
   return max(m2.x, m2.y);
 }
 
-// The layout of a device image: x = width, y = height, z = row pitch in floats, w = the offset of pixel
-// (0, 0) and the width of the margins before and after each row (a multiple of VECTOR_WIDTH, at least
-// the reach of any kernel's horizontal taps), followed by one more vector after the row. Kernels with
-// horizontal taps read the margins, which extend_rows fills by the image's border rule beforehand:
+// The layout of a device image: x = width, y = height, z = row pitch in floats (a multiple of 16), w =
+// the offset of pixel (0, 0) and the width of the margins before and after each row (a multiple of
+// VECTOR_WIDTH, at least the reach of any kernel's horizontal taps), followed by one more vector after
+// the row. Buffers start aligned, so a vector at a multiple of VECTOR_WIDTH columns is aligned. Kernels
+// with horizontal taps read the margins, which extend_rows fills by the image's border rule beforehand:
 // every tap is then one plain vector load, so that neighbouring lanes and work-items read neighbouring
 // addresses. The lanes of a row's last vector beyond the width compute values no pixel reads.
 typedef int4 layout_t;
@@ -101,7 +107,7 @@ __kernel void extend_rows(__global float* image, layout_t g, int border, int rea
   __global float* row = image + pixel_offset(g, 0, y);
   for (int p = 0; p < reach; p += VECTOR_WIDTH) {
     store(load_row(row, -p - VECTOR_WIDTH, g.x, border, reach), row - p - VECTOR_WIDTH);
-    store(load_row(row, g.x + p, g.x, border, reach), row + g.x + p);
+    store_unaligned(load_row(row, g.x + p, g.x, border, reach), row + g.x + p);
   }
 }
 
