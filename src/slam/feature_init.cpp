@@ -40,15 +40,40 @@ std::optional<NewInverseDepthFeature> inverse_depth_from_pixel(const CameraVecto
 std::optional<FeatureId> add_inverse_depth_feature(FilterState& state, const Eigen::Vector2d& pixel,
                                                    const PinholeCamera& camera, const InverseDepthPrior& prior,
                                                    double pixel_variance, std::uint64_t cycle) {
-  const std::optional<NewInverseDepthFeature> feature = inverse_depth_from_pixel(state.camera(), pixel, camera, prior.rho);
-  if (!feature || !feature->parameters.allFinite()) return std::nullopt;
-  const Eigen::MatrixXd& p = state.covariance();
-  const Eigen::MatrixXd cross = feature->d_pose * p.topRows<cb::pose_size>();
-  Eigen::Matrix<double, 6, 6> own = cross.leftCols<cb::pose_size>() * feature->d_pose.transpose() +
-                                    pixel_variance * feature->d_pixel * feature->d_pixel.transpose();
-  own = 0.5 * (own + own.transpose()).eval();
-  own(5, 5) += prior.rho_std * prior.rho_std;
-  return state.add_feature(FeatureKind::InverseDepth, feature->parameters, cross, own, cycle);
+  return add_inverse_depth_features(state, std::span(&pixel, 1), camera, prior, pixel_variance, cycle)[0];
+}
+
+std::vector<std::optional<FeatureId>> add_inverse_depth_features(FilterState& state,
+                                                                 std::span<const Eigen::Vector2d> pixels,
+                                                                 const PinholeCamera& camera,
+                                                                 const InverseDepthPrior& prior,
+                                                                 double pixel_variance, std::uint64_t cycle) {
+  // The features' parameters and Jacobians depend on the camera only, not on the covariance.
+  std::vector<NewInverseDepthFeature> features;
+  std::vector<std::size_t> pixel_of_feature;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    std::optional<NewInverseDepthFeature> feature = inverse_depth_from_pixel(state.camera(), pixels[i], camera, prior.rho);
+    if (!feature || !feature->parameters.allFinite()) continue;
+    features.push_back(*feature);
+    pixel_of_feature.push_back(i);
+  }
+  const std::vector<FeatureId> ids = state.add_features(
+      FeatureKind::InverseDepth, features.size(), cycle,
+      [&](std::size_t i, const Eigen::Ref<const Eigen::MatrixXd>& p) {
+        const NewInverseDepthFeature& feature = features[i];
+        FilterState::FeatureBlocks blocks;
+        blocks.parameters = feature.parameters;
+        blocks.cross = feature.d_pose * p.topRows<cb::pose_size>();
+        Eigen::Matrix<double, 6, 6> own = blocks.cross.leftCols<cb::pose_size>() * feature.d_pose.transpose() +
+                                          pixel_variance * feature.d_pixel * feature.d_pixel.transpose();
+        own = 0.5 * (own + own.transpose()).eval();
+        own(5, 5) += prior.rho_std * prior.rho_std;
+        blocks.own_covariance = own;
+        return blocks;
+      });
+  std::vector<std::optional<FeatureId>> by_pixel(pixels.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) by_pixel[pixel_of_feature[i]] = ids[i];
+  return by_pixel;
 }
 
 double linearity_index(const FilterState& state, const FeatureSlot& slot) {

@@ -28,27 +28,46 @@ FeatureSlot* FilterState::find(FeatureId id) {
 
 FeatureId FilterState::add_feature(FeatureKind kind, const Eigen::VectorXd& parameters, const Eigen::MatrixXd& cross,
                                    const Eigen::MatrixXd& own_covariance, std::uint64_t cycle) {
-  const Eigen::Index size = parameter_count(kind);
-  const Eigen::Index n = dimension();
-  if (parameters.size() != size || cross.rows() != size || cross.cols() != n || own_covariance.rows() != size ||
-      own_covariance.cols() != size) {
-    throw std::invalid_argument("FilterState::add_feature: block sizes do not match the feature kind and state");
-  }
-  mean_.conservativeResize(n + size);
-  mean_.tail(size) = parameters;
-  covariance_.conservativeResize(n + size, n + size);
-  covariance_.bottomLeftCorner(size, n) = cross;
-  covariance_.topRightCorner(n, size) = cross.transpose();
-  covariance_.bottomRightCorner(size, size) = own_covariance;
+  return add_features(kind, 1, cycle, [&](std::size_t, const Eigen::Ref<const Eigen::MatrixXd>&) {
+    return FeatureBlocks{parameters, cross, own_covariance};
+  })[0];
+}
 
-  FeatureSlot slot;
-  slot.id = next_id_++;
-  slot.kind = kind;
-  slot.offset = n;
-  slot.counts.created_cycle = cycle;
-  slot.counts.last_measured_cycle = cycle;
-  slots_.push_back(slot);
-  return slot.id;
+std::vector<FeatureId> FilterState::add_features(FeatureKind kind, std::size_t count, std::uint64_t cycle,
+                                                 const FeatureBlocksOf& blocks) {
+  const Eigen::Index size = parameter_count(kind);
+  const Eigen::Index old_dimension = dimension();
+  const Eigen::Index new_dimension = old_dimension + size * static_cast<Eigen::Index>(count);
+  mean_.conservativeResize(new_dimension);
+  covariance_.conservativeResize(new_dimension, new_dimension);
+  std::vector<FeatureId> ids;
+  ids.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Index n = old_dimension + size * static_cast<Eigen::Index>(i);
+    const FeatureBlocks b = blocks(i, covariance_.topLeftCorner(n, n));
+    if (b.parameters.size() != size || b.cross.rows() != size || b.cross.cols() != n ||
+        b.own_covariance.rows() != size || b.own_covariance.cols() != size) {
+      // Leave the state as it was before this call.
+      mean_.conservativeResize(old_dimension);
+      covariance_.conservativeResize(old_dimension, old_dimension);
+      slots_.resize(slots_.size() - i);
+      throw std::invalid_argument("FilterState::add_feature: block sizes do not match the feature kind and state");
+    }
+    mean_.segment(n, size) = b.parameters;
+    covariance_.block(n, 0, size, n) = b.cross;
+    covariance_.block(0, n, n, size) = b.cross.transpose();
+    covariance_.block(n, n, size, size) = b.own_covariance;
+
+    FeatureSlot slot;
+    slot.id = next_id_++;
+    slot.kind = kind;
+    slot.offset = n;
+    slot.counts.created_cycle = cycle;
+    slot.counts.last_measured_cycle = cycle;
+    slots_.push_back(slot);
+    ids.push_back(slot.id);
+  }
+  return ids;
 }
 
 void FilterState::remove_features(std::span<const FeatureId> ids) {

@@ -174,10 +174,15 @@ void Tracker::manage_map(FrameStats& stats) {
 
   const CameraPose pose = camera_pose(state_);
   const double pixel_variance = options_.pixel_noise_std * options_.pixel_noise_std;
+  std::vector<Eigen::Vector2d> pixels;
   for (const std::size_t index : chosen) {
-    const cv::KeyPoint& keypoint = previous_detections_[index];
-    const std::optional<FeatureId> id = add_inverse_depth_feature(
-        state_, Eigen::Vector2d(keypoint.pt.x, keypoint.pt.y), camera_, options_.inverse_depth_prior, pixel_variance, cycle_);
+    pixels.emplace_back(previous_detections_[index].pt.x, previous_detections_[index].pt.y);
+  }
+  const std::vector<std::optional<FeatureId>> ids =
+      add_inverse_depth_features(state_, pixels, camera_, options_.inverse_depth_prior, pixel_variance, cycle_);
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    const cv::KeyPoint& keypoint = previous_detections_[chosen[i]];
+    const std::optional<FeatureId>& id = ids[i];
     if (!id) continue;
     const FeatureSlot& slot = *state_.find(*id);
     const Eigen::Vector3d ray = inverse_depth_ray(state_.mean()[slot.offset + 3], state_.mean()[slot.offset + 4]);

@@ -39,6 +39,31 @@ FilterState state_with_features(int count, const PinholeCamera& camera) {
   return state;
 }
 
+// Adding several features at once is adding them one after another, bit for bit (the later ones'
+// covariance includes the earlier ones), with an id per pixel and nothing for a pixel beyond the image's
+// undistortable range.
+TEST(FeatureIndex, BatchInsertionEqualsOneAtATime) {
+  const PinholeCamera camera(test::freiburg1_calibration());
+  FilterState one_at_a_time = state_with_features(3, camera);
+  one_at_a_time.covariance() = random_spd(one_at_a_time.dimension(), 0.01, 2);
+  FilterState batch = one_at_a_time;
+  const std::vector<Eigen::Vector2d> pixels = {{50, 60}, {1e7, 1e7}, {600, 400}, {320, 240}};
+  std::vector<std::optional<FeatureId>> expected;
+  for (const Eigen::Vector2d& pixel : pixels) {
+    expected.push_back(add_inverse_depth_feature(one_at_a_time, pixel, camera, {0.5, 0.2}, 1.0, 7));
+  }
+  const std::vector<std::optional<FeatureId>> ids = add_inverse_depth_features(batch, pixels, camera, {0.5, 0.2}, 1.0, 7);
+  EXPECT_FALSE(ids[1]);
+  EXPECT_EQ(ids, (std::vector<std::optional<FeatureId>>{4, std::nullopt, 5, 6}));
+  EXPECT_EQ(batch.mean(), one_at_a_time.mean());
+  EXPECT_EQ(batch.covariance(), one_at_a_time.covariance());
+  EXPECT_THROW(batch.add_feature(FeatureKind::Xyz, Eigen::Vector3d::Zero(), Eigen::MatrixXd::Zero(3, 5),
+                                 Eigen::Matrix3d::Identity(), 0),
+               std::invalid_argument);
+  EXPECT_EQ(batch.covariance(), one_at_a_time.covariance());  // a refused feature leaves the state as it was
+  EXPECT_EQ(batch.feature_count(), one_at_a_time.feature_count());
+}
+
 TEST(FeatureIndex, IdsSurviveDeletionAndConversion) {
   const PinholeCamera camera(test::freiburg1_calibration());
   FilterState state = state_with_features(6, camera);

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <optional>
+#include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -41,6 +43,14 @@ std::optional<NewInverseDepthFeature> inverse_depth_from_pixel(const CameraVecto
 std::optional<FeatureId> add_inverse_depth_feature(FilterState& state, const Eigen::Vector2d& pixel,
                                                    const PinholeCamera& camera, const InverseDepthPrior& prior,
                                                    double pixel_variance, std::uint64_t cycle);
+// The same for several pixels, one after another (each new feature's covariance includes the ones added
+// before it) but with one growth of the state (FilterState::add_features): an id per pixel, nothing
+// for a pixel that cannot be undistorted.
+std::vector<std::optional<FeatureId>> add_inverse_depth_features(FilterState& state,
+                                                                 std::span<const Eigen::Vector2d> pixels,
+                                                                 const PinholeCamera& camera,
+                                                                 const InverseDepthPrior& prior,
+                                                                 double pixel_variance, std::uint64_t cycle);
 
 // L = 4 sigma_d |cos(alpha)| / d with sigma_d = sigma_rho / rho^2, d the distance from the current camera
 // to the point and alpha the angle between the feature's ray and the ray from the current camera. Infinity

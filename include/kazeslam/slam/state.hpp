@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -83,6 +84,20 @@ class FilterState {
   // state and `own_covariance` with itself; returns its id. Sizes must match the kind.
   FeatureId add_feature(FeatureKind kind, const Eigen::VectorXd& parameters, const Eigen::MatrixXd& cross,
                         const Eigen::MatrixXd& own_covariance, std::uint64_t cycle);
+
+  struct FeatureBlocks {
+    Eigen::VectorXd parameters;
+    Eigen::MatrixXd cross;
+    Eigen::MatrixXd own_covariance;
+  };
+  // Appends `count` features of `kind` with one growth of the mean and covariance instead of one per
+  // feature (each growth copies the whole covariance): blocks(i, covariance) gives the i-th feature's
+  // blocks as add_feature takes them, from the covariance of the state as it is when that feature is
+  // appended (the features appended before it included), so the result is that of `count` add_feature
+  // calls. Returns the ids.
+  using FeatureBlocksOf = std::function<FeatureBlocks(std::size_t, const Eigen::Ref<const Eigen::MatrixXd>&)>;
+  std::vector<FeatureId> add_features(FeatureKind kind, std::size_t count, std::uint64_t cycle,
+                                      const FeatureBlocksOf& blocks);
 
   // Removes the rows and columns of the features with these ids (unknown ids are ignored), in one pass.
   void remove_features(std::span<const FeatureId> ids);
