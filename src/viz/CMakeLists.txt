@@ -2,5 +2,6 @@
 kazeslam_add_module(viz
   SOURCES
     overlay.cpp
+    frame_selection.cpp
   PUBLIC opencv_core opencv_videoio kazeslam::slam
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_highgui)

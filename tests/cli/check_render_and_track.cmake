@@ -1,6 +1,7 @@
 # A sequence rendered with 20 ms motion blur along the real fr1_xyz ground truth, tracked by `kazeslam run`:
 # every frame tracked (the first is degraded by definition: no features yet), none lost, and the Sim(3) ATE
-# under 3 cm; the sequential schedule's trajectory identical to the pipelined one; an overlay per frame.
+# under 3 cm; the sequential schedule's trajectory identical to the pipelined one; an overlay per frame,
+# or per selected frame.
 # Measured: 6.4 mm over the first 3 s (about 0.3 m of hand-held motion); the bound is 10% of the path and
 # catches a broken tracker, while render and tracker are deterministic for their seeds.
 file(REMOVE_RECURSE ${OUT})
@@ -44,4 +45,18 @@ file(GLOB overlays ${OUT}/viz/frame_*.png)
 list(LENGTH overlays overlay_count)
 if(NOT overlay_count EQUAL 90 OR NOT EXISTS ${OUT}/viz/run.avi)
   message(FATAL_ERROR "--viz wrote ${overlay_count} overlays (expected 90) or no video")
+endif()
+
+# --viz-frames writes only the frames it names: 10, 11, 12 and 0, 40, 80.
+execute_process(COMMAND ${KAZESLAM} run --sequence ${OUT} --max-frames 90 --viz ${OUT}/viz_selected
+                        --viz-frames 10-12,0-/40 --no-progress
+                RESULT_VARIABLE result OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "kazeslam run --viz-frames failed: ${err}")
+endif()
+file(GLOB selected RELATIVE ${OUT}/viz_selected ${OUT}/viz_selected/frame_*.png)
+list(SORT selected)
+set(expected frame_000000.png frame_000010.png frame_000011.png frame_000012.png frame_000040.png frame_000080.png)
+if(NOT selected STREQUAL expected)
+  message(FATAL_ERROR "--viz-frames 10-12,0-/40 wrote ${selected}")
 endif()

@@ -20,6 +20,7 @@
 #include "kazeslam/slam/camera.hpp"
 #include "kazeslam/slam/detector.hpp"
 #include "kazeslam/slam/tracker.hpp"
+#include "kazeslam/viz/frame_selection.hpp"
 #include "kazeslam/viz/overlay.hpp"
 #include "progress_bar.hpp"
 #include "run_sequence.hpp"
@@ -161,6 +162,8 @@ void run_sequence(const RunArgs& args) {
   options.ransac.inlier_threshold_px = args.ransac_threshold_px;
   slam::Tracker tracker(calibration, options);
 
+  const viz::FrameSelection overlay_frames =
+      args.viz_frames.empty() ? viz::FrameSelection() : viz::FrameSelection::parse(args.viz_frames);
   std::optional<viz::OverlaySink> overlays;
   if (!args.viz_dir.empty() || !args.viz_video.empty() || args.viz_window) {
     viz::OverlaySinkOptions sink_options;
@@ -186,7 +189,7 @@ void run_sequence(const RunArgs& args) {
       [&](const pipeline::TrackedFrame& frame) {
         frames.push_back({frame.index, frame.result.stats, frame.detected, frame.detections.size(), frame.times});
         trajectory.push_back({frame.timestamp, frame.result.position, frame.result.orientation});
-        if (overlays && !frame.image.empty()) {
+        if (overlays && overlay_frames.contains(frame.index) && !frame.image.empty()) {
           overlays->write(frame.index, viz::draw_tracking_overlay(frame.image, frame.detections, frame.observations,
                                                                   frame.result.stats));
         }
@@ -305,6 +308,9 @@ void add_run_command(CLI::App& app) {
                                            "inliers and rejections) as DIR/frame_NNNNNN.png");
   cmd->add_option("--viz-video", args->viz_video, "Also write the overlays as a video (MJPG, e.g. run.avi)");
   cmd->add_flag("--viz-window", args->viz_window, "Show the overlays live when a display is present");
+  cmd->add_option("--viz-frames", args->viz_frames,
+                  "Overlays of these frames only: N, A-B, A- and A-B/S or A-/S with a step, comma-separated "
+                  "(e.g. 150-160,0-/100)");
   cmd->add_flag("!--no-progress", args->progress, "No progress bar");
   cmd->callback([args] { run_sequence(*args); });
 }

@@ -33,6 +33,7 @@ struct RunArgs {
   std::string viz_dir;    // overlays of detections, matches and RANSAC outcomes per frame
   std::string viz_video;
   bool viz_window = false;
+  std::string viz_frames;  // FrameSelection syntax; empty: every frame
 };
 
 // Runs the tracker over the sequence, writes the requested files and prints the summary (text or JSON),
