@@ -278,9 +278,9 @@ run_accuracy() {
 # ---------------------------------------------------------------- figures
 # Figs. 1-2: the eval plots of FAST and AKAZE on fr1_room, each of the detector's median run over the seeds
 # (the run whose Sim(3) RMSE is the median: the run the tables show), plotted by evaluating that run again
-# with --plot. Fig. 3: the overlay of one blurred fr1_room frame of AKAZE's median run, chosen from its
-# statistics (a detected frame with RANSAC rejections); the overlay run uses that run's seed and stops at
-# that frame (--max-frames), and only that frame's PNG is kept.
+# with --plot. Fig. 3: the overlay of one frame of AKAZE's median run, on the blurred fr1_room render and
+# on the 37 real frames, chosen from the run's statistics (a detected frame with RANSAC rejections); the
+# overlay run uses that run's seed, stops at that frame (--max-frames) and draws only it (--viz-frames).
 make_figures() {
   local figdir
   figdir="$(dirname "$RESULTS")/figures"
@@ -297,25 +297,33 @@ make_figures() {
       note "no trajectory plot for $det (runs or evals failed)"
     fi
   done
-  seed=$(cat "$OUT/fig_akaze.seed")
-  local stats="$OUT/runs/fr1_room_exp${e}_akaze_seed${seed}.stats.csv"
-  [[ -n "$seed" && -s "$stats" ]] || { note "no AKAZE statistics on fr1_room: no Fig. 3"; return; }
+  overlay_figure fig3 "$(render_dir fr1_room "$e")" "$OUT/runs/fr1_room_exp${e}_akaze_seed$(cat "$OUT/fig_akaze.seed")" \
+    "$(cat "$OUT/fig_akaze.seed")" "$figdir/fr1_room_akaze_overlay.png" "fr1_room frame"
+  seed=$(python3 "$REPORT_PY" median-seed "$OUT" fr1_xyz_real37 real akaze)
+  echo "$seed" >"$OUT/fig_akaze_real.seed"
+  overlay_figure fig3_real "$(REAL37)" "$OUT/runs/real37_akaze_seed${seed}" "$seed" \
+    "$figdir/real37_akaze_overlay.png" "real fr1_xyz frame"
+}
+
+# overlay_figure KEY SEQUENCE_DIR RUN_PREFIX SEED PNG LABEL: the Fig. 3 overlay of the frame pick-frame
+# chooses from the run's statistics; KEY names its files under OUT (KEY.frame, KEY.stats.csv, KEY_viz/).
+overlay_figure() {
+  local key=$1 dir=$2 run=$3 seed=$4 png_out=$5 label=$6
+  [[ -n "$seed" && -s "$run.stats.csv" ]] || { note "no AKAZE statistics for the $label overlay"; return; }
   local frame
-  frame=$(python3 "$REPORT_PY" pick-frame "$stats")
-  echo "$frame" >"$OUT/fig3.frame"
-  local viz="$OUT/fig3_viz"
+  frame=$(python3 "$REPORT_PY" pick-frame "$run.stats.csv")
+  echo "$frame" >"$OUT/$key.frame"
+  local viz="$OUT/${key}_viz"
   rm -rf "$viz"
-  note "Fig. 3: overlay of fr1_room frame $frame (AKAZE, $e s, seed $seed)"
-  run_tracker "$OUT/fig3" "$(render_dir fr1_room "$e")" akaze cpu on 0 --seed "$seed" \
-    --max-frames "$((frame + 1))" --viz "$viz"
+  note "Fig. 3: overlay of $label $frame (AKAZE, seed $seed)"
+  run_tracker "$OUT/$key" "$dir" akaze cpu on 0 --seed "$seed" --max-frames "$((frame + 1))" --viz "$viz" \
+    --viz-frames "$frame"
   local png
   png=$(printf '%s/frame_%06d.png' "$viz" "$frame")
   if [[ $RUN_STATUS == ok && -f "$png" ]]; then
-    python3 "$REPORT_PY" shrink-png "$png" "$figdir/fr1_room_akaze_overlay.png"
-    # Keep only the chosen frame: the others are half a megabyte each and shown nowhere.
-    find "$viz" -name 'frame_*.png' ! -name "$(basename "$png")" -delete
+    python3 "$REPORT_PY" shrink-png "$png" "$png_out"
   else
-    note "Fig. 3 overlay run failed: $RUN_ERROR"
+    note "the $label overlay run failed: $RUN_ERROR"
   fi
 }
 
@@ -397,6 +405,8 @@ write_meta() {
       for e in "${EXPOSURE_LIST[@]}"; do echo "render_${seq}_${e}=$(render_dir "$seq" "$e")"; done
     done
     echo "fig3_frame=$(cat "$OUT/fig3.frame" 2>/dev/null || true)"
+    echo "fig3_real_frame=$(cat "$OUT/fig3_real.frame" 2>/dev/null || true)"
+    echo "fig_akaze_real_seed=$(cat "$OUT/fig_akaze_real.seed" 2>/dev/null || true)"
     echo "fig_fast_seed=$(cat "$OUT/fig_fast.seed" 2>/dev/null || true)"
     echo "fig_akaze_seed=$(cat "$OUT/fig_akaze.seed" 2>/dev/null || true)"
   } >"$meta"
@@ -413,7 +423,7 @@ main() {
   DATE_START=$(date -u '+%Y-%m-%d %H:%M UTC')
   LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
   build_tool
-  rm -f "$OUT/fig3.frame" "$OUT/fig_fast.seed" "$OUT/fig_akaze.seed"
+  rm -f "$OUT/fig3.frame" "$OUT/fig3_real.frame" "$OUT/fig_fast.seed" "$OUT/fig_akaze.seed" "$OUT/fig_akaze_real.seed"
   note "output in $(relative "$OUT"); max frames $MAX_FRAMES; exposures ${EXPOSURE_LIST[*]} s; seeds ${SEED_LIST[*]}"
   render_all
   run_accuracy

@@ -950,35 +950,45 @@ class Report:
                           f"{spread_cell(self.rmses(runs, 'sim3'))} m).", "", f"![Fig. {number}]({fig})", "")
             else:
                 self.emit(f"Fig. {number}: not produced (the {DETECTOR_NAMES[det]} runs or their evaluation failed).", "")
-        fig = self.figure("fr1_room_akaze_overlay.png")
-        frame = self.meta.get("fig3_frame", "")
-        seed = self.meta.get("fig_akaze_seed", "")
-        run = next((r for r in self.cell("fr1_room", e, "akaze") if r["seed"] == seed), None)
-        if fig and frame and run:
-            row = next((r for r in read_stats(run["prefix"] + ".stats.csv") if r["frame"] == frame), None)
-            counts = ""
-            own_path = os.path.join(self.out, "fig3.stats.csv")
-            own = read_stats(own_path) if os.path.exists(own_path) else []
-            keys = ("detections", "predicted", "searched", "matched", "low_innovation_inliers", "rescued")
-            same = bool(own and row) and all(own[-1][k] == row[k] for k in keys)
-            if row:
-                counts = (f" In this frame {row['detections']} AKAZE detections, {row['predicted']} features "
-                          f"predicted, {row['matched']} matched, of which {row['low_innovation_inliers']} "
-                          f"low-innovation inliers and {row['rescued']} rescued, and {rejected(row)} rejected by "
-                          f"1-point RANSAC" + (" (the overlay run's statistics of this frame are those of the "
-                                               "table's run)." if same else "; WARNING: the overlay run's statistics "
-                                               "of this frame differ from the table's run."))
-            self.emit(f"**Fig. 3.** Frame {frame} of AKAZE's median run on fr1_room ({ms_label(e)} exposure, seed "
-                      f"{seed}, the run of Fig. 2; `kazeslam run --seed {seed} --max-frames {int(frame) + 1} --viz`). "
-                      f"Green rings: the features detected by AKAZE; ellipses: the 95% search regions of the "
-                      f"predicted features, red: matched and accepted by 1-point RANSAC (low-innovation inliers), "
-                      f"orange: matched and accepted by the rescue step (high-innovation inliers; the paper draws "
-                      f"both as matched), pink: rejected by 1-point RANSAC, blue: not found in the "
-                      f"region.{counts} The frame was chosen from the run's statistics (a tracked frame with "
-                      f"detections and some RANSAC rejections); the PNG is stored as a 256-colour palette image.",
-                      "", f"![Fig. 3]({fig})", "")
-        else:
-            self.emit("Fig. 3: not produced (the AKAZE overlay run failed).", "")
+        self.overlay_figure("fr1_room_akaze_overlay.png", "fig3", "fr1_room", e, "fig_akaze_seed",
+                            f"Frame {{frame}} of AKAZE's median run on fr1_room ({ms_label(e)} exposure, seed {{seed}}, "
+                            "the run of Fig. 2)")
+        self.overlay_figure("real37_akaze_overlay.png", "fig3_real", "fr1_xyz_real37", "real", "fig_akaze_real_seed",
+                            "Frame {frame} of the 37 real fr1_xyz images, AKAZE's median run (seed {seed}, the run of "
+                            "the real-frame table)")
+
+    def overlay_figure(self, png, key, seq, exposure, seed_key, title):
+        """A Fig. 3 panel: the overlay of one frame of AKAZE's median run of a cell, with that frame's counts
+        from the run's statistics, checked against the overlay run's own."""
+        fig = self.figure(png)
+        frame = self.meta.get(f"{key}_frame", "")
+        seed = self.meta.get(seed_key, "")
+        run = next((r for r in self.cell(seq, exposure, "akaze") if r["seed"] == seed), None)
+        if not (fig and frame and run):
+            self.emit(f"Fig. 3 ({seq}): not produced (the AKAZE overlay run failed).", "")
+            return
+        row = next((r for r in read_stats(run["prefix"] + ".stats.csv") if r["frame"] == frame), None)
+        counts = ""
+        own_path = os.path.join(self.out, f"{key}.stats.csv")
+        own = read_stats(own_path) if os.path.exists(own_path) else []
+        keys = ("detections", "predicted", "searched", "matched", "low_innovation_inliers", "rescued")
+        same = bool(own and row) and all(own[-1][k] == row[k] for k in keys)
+        if row:
+            counts = (f" In this frame {row['detections']} AKAZE detections, {row['predicted']} features "
+                      f"predicted, {row['matched']} matched, of which {row['low_innovation_inliers']} "
+                      f"low-innovation inliers and {row['rescued']} rescued, and {rejected(row)} rejected by "
+                      f"1-point RANSAC" + (" (the overlay run's statistics of this frame are those of the "
+                                           "table's run)." if same else "; WARNING: the overlay run's statistics "
+                                           "of this frame differ from the table's run."))
+        self.emit(f"**Fig. 3.** {title.format(frame=frame, seed=seed)}; `kazeslam run --seed {seed} --max-frames "
+                  f"{int(frame) + 1} --viz DIR --viz-frames {frame}`. "
+                  f"Green rings: the features detected by AKAZE; ellipses: the 95% search regions of the "
+                  f"predicted features, red: matched and accepted by 1-point RANSAC (low-innovation inliers), "
+                  f"orange: matched and accepted by the rescue step (high-innovation inliers; the paper draws "
+                  f"both as matched), pink: rejected by 1-point RANSAC, blue: not found in the "
+                  f"region.{counts} The frame was chosen from the run's statistics (a tracked frame with "
+                  f"detections and some RANSAC rejections); the PNG is stored as a 256-colour palette image.",
+                  "", f"![Fig. 3]({fig})", "")
 
     # ---------------------------------------------------------------- combined runtime
     def timing(self):
