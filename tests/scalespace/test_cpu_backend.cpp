@@ -1,9 +1,10 @@
-// The cpu backend's independence of the thread count, its keeping to a single thread, and its independence
-// of repetition and of size changes (its agreement with the reference backend is in
-// test_backend_agreement.cpp).
+// The cpu backend's independence of the thread count, its keeping to a single thread, its agreement with
+// the reference on every compiled instruction set, and its independence of repetition and of size changes
+// (its agreement with the reference on the test images is in test_backend_agreement.cpp).
 #include <ctime>
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include "kazeslam/scalespace/detector.hpp"
 #include "support/backend_agreement.hpp"
@@ -48,6 +49,28 @@ TEST(CpuBackend, OneThreadMeansOneThread) {
   const double caller = cpu_ms(CLOCK_THREAD_CPUTIME_ID) - caller_start;
   const double others = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start - caller;
   EXPECT_LT(others, 0.05 * caller) << "other threads: " << others << " ms of CPU time, the caller: " << caller;
+}
+
+// Every instruction set the binary was compiled for and this CPU runs (here AVX3, AVX2, SSE4, SSSE3 and
+// the scalar fallback) meets the agreement criteria with the reference: the kernels' vector-width cases
+// (lane tails, capped widths) and their estimate-based reciprocals and emulated multiply-adds differ per
+// set. At 640x480: at 320x240 the 109 keypoints make the 1% criteria a matter of one or two near-ties
+// (SSSE3 and the scalar fallback found 107 there, recall 97%).
+TEST(CpuBackend, EveryCompiledInstructionSetAgreesWithTheReference) {
+  const cv::Mat image = test::textured_image(640, 480);
+  Detector reference({}, BackendKind::Reference, 1);
+  const Keypoints expected = reference.detect(image);
+  const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  EXPECT_GE(targets.size(), 1u);
+  for (const int64_t target : targets) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    EXPECT_STREQ(cpu_simd_target(), hwy::TargetName(target));
+    Detector cpu({}, BackendKind::Cpu, 2);
+    test::expect_keypoints_agree(cpu.detect(image), expected);
+    test::expect_levels_agree(cpu, reference);
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 TEST(CpuBackend, RepeatedAndResizedDetectionsAreIdentical) {

@@ -9,4 +9,4 @@ kazeslam_add_test_binary(slam_tests
     test_map_management.cpp
     test_detector.cpp
     test_covariance_kernels.cpp
-  LIBRARIES kazeslam::slam kazeslam::eval opencv_imgproc opencv_calib3d)
+  LIBRARIES kazeslam::slam kazeslam::eval opencv_imgproc opencv_calib3d hwy::hwy)

@@ -1,11 +1,12 @@
 // The dispatched covariance kernel against Eigen's plain product, for sizes around the vector width and
-// the column blocks, and leading dimensions above the sizes.
+// the column blocks, and leading dimensions above the sizes, on every compiled instruction set.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <string>
 
 #include <Eigen/Core>
+#include <hwy/targets.h>
 
 #include "kazeslam/slam/state.hpp"
 #include "slam/covariance_kernels.hpp"
@@ -13,7 +14,7 @@
 namespace kazeslam::slam {
 namespace {
 
-TEST(CovarianceKernels, SubtractGramMatchesEigenOnTheLowerTriangle) {
+void expect_subtract_gram_matches_eigen() {
   std::srand(3);  // Eigen's Random() draws from std::rand
   for (const Eigen::Index n : {1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 31, 33, 64, 313}) {
     for (const Eigen::Index k : {1, 2, 3, 50, 100}) {
@@ -38,6 +39,15 @@ TEST(CovarianceKernels, SubtractGramMatchesEigenOnTheLowerTriangle) {
       EXPECT_TRUE((p_storage.bottomRows(3).array() == 7.0).all()) << "rows past n are not the matrix's";
     }
   }
+}
+
+TEST(CovarianceKernels, SubtractGramMatchesEigenOnTheLowerTriangle) {
+  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    expect_subtract_gram_matches_eigen();
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 }  // namespace

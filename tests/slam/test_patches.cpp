@@ -3,6 +3,7 @@
 // rolled view match; the search stays inside the gate; its correlation is OpenCV's.
 #include <gtest/gtest.h>
 
+#include <hwy/targets.h>
 #include <opencv2/imgproc.hpp>
 
 #include "kazeslam/slam/measurement.hpp"
@@ -90,8 +91,8 @@ class PatchSearch : public ::testing::Test {
 };
 
 // The search's own ZNCC against OpenCV's TM_CCOEFF_NORMED, for regions narrower and wider than every
-// vector width (1 to 64 positions a row) and a window that is flat.
-TEST(ZnccScores, MatchOpenCvsNormalisedCorrelation) {
+// vector width (1 to 64 positions a row) and a window that is flat, on every compiled instruction set.
+void expect_zncc_matches_opencv() {
   cv::RNG rng(5);
   for (const int cols : {1, 3, 4, 5, 8, 9, 16, 17, 33, 64}) {
     cv::Mat1f region(9 + 12, cols + 12), templ(13, 13);
@@ -108,6 +109,15 @@ TEST(ZnccScores, MatchOpenCvsNormalisedCorrelation) {
   const cv::Mat1f scores = zncc_scores(flat, templ);
   EXPECT_EQ(scores(0, 0), 0.0f);
   EXPECT_EQ(scores(0, 1), 0.0f);
+}
+
+TEST(ZnccScores, MatchOpenCvsNormalisedCorrelationOnEveryInstructionSet) {
+  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    expect_zncc_matches_opencv();
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 TEST_F(PatchSearch, WarpedPatchIsFoundAtTheProjectionAfterAKnownMotion) {
