@@ -4,10 +4,10 @@
 #include <ctime>
 
 #include <gtest/gtest.h>
-#include <hwy/targets.h>
 
 #include "kazeslam/scalespace/detector.hpp"
 #include "support/backend_agreement.hpp"
+#include "support/instruction_sets.hpp"
 #include "support/test_data.hpp"
 #include "support/test_images.hpp"
 
@@ -60,17 +60,12 @@ TEST(CpuBackend, EveryCompiledInstructionSetAgreesWithTheReference) {
   const cv::Mat image = test::textured_image(640, 480);
   Detector reference({}, BackendKind::Reference, 1);
   const Keypoints expected = reference.detect(image);
-  const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
-  EXPECT_GE(targets.size(), 1u);
-  for (const int64_t target : targets) {
-    hwy::SetSupportedTargetsForTest(target);
-    SCOPED_TRACE(hwy::TargetName(target));
-    EXPECT_STREQ(cpu_simd_target(), hwy::TargetName(target));
+  test::on_every_instruction_set([&](const char* name) {
+    EXPECT_STREQ(cpu_simd_target(), name);
     Detector cpu({}, BackendKind::Cpu, 2);
     test::expect_keypoints_agree(cpu.detect(image), expected);
     test::expect_levels_agree(cpu, reference);
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  });
 }
 
 TEST(CpuBackend, RepeatedAndResizedDetectionsAreIdentical) {

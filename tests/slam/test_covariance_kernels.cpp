@@ -6,10 +6,10 @@
 #include <string>
 
 #include <Eigen/Core>
-#include <hwy/targets.h>
 
 #include "kazeslam/slam/state.hpp"
 #include "slam/covariance_kernels.hpp"
+#include "support/instruction_sets.hpp"
 
 namespace kazeslam::slam {
 namespace {
@@ -42,12 +42,7 @@ void expect_subtract_gram_matches_eigen() {
 }
 
 TEST(CovarianceKernels, SubtractGramMatchesEigenOnTheLowerTriangle) {
-  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    SCOPED_TRACE(hwy::TargetName(target));
-    expect_subtract_gram_matches_eigen();
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  test::on_every_instruction_set([](const char*) { expect_subtract_gram_matches_eigen(); });
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 // rolled view match; the search stays inside the gate; its correlation is OpenCV's.
 #include <gtest/gtest.h>
 
-#include <hwy/targets.h>
 #include <opencv2/imgproc.hpp>
 
 #include "kazeslam/slam/measurement.hpp"
@@ -11,6 +10,7 @@
 #include "kazeslam/slam/detector.hpp"
 #include "kazeslam/slam/patches.hpp"
 #include "kazeslam/slam/tracker.hpp"
+#include "support/instruction_sets.hpp"
 #include "synthetic_world.hpp"
 
 namespace kazeslam::slam {
@@ -112,12 +112,7 @@ void expect_zncc_matches_opencv() {
 }
 
 TEST(ZnccScores, MatchOpenCvsNormalisedCorrelationOnEveryInstructionSet) {
-  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    SCOPED_TRACE(hwy::TargetName(target));
-    expect_zncc_matches_opencv();
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  test::on_every_instruction_set([](const char*) { expect_zncc_matches_opencv(); });
 }
 
 TEST_F(PatchSearch, WarpedPatchIsFoundAtTheProjectionAfterAKnownMotion) {
