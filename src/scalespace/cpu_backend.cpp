@@ -159,7 +159,6 @@ class CpuBackend final : public ScaleSpaceBackend {
   // Per-thread storage behind a cpu::Scratch.
   struct ScratchStorage {
     std::array<std::vector<float>, 3> padded;
-    std::array<std::vector<float>, 2> rows;
     std::vector<const float*> row_pointers;
     std::vector<float> area_row;
     std::vector<float> fed_ring;
@@ -214,9 +213,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     const auto padded_size = static_cast<std::size_t>(lead + width_ + pad);
     std::array<float*, 3> padded;
     for (std::size_t i = 0; i < padded.size(); ++i) padded[i] = cpu::aligned_floats(s.padded[i], padded_size) + lead - pad;
-    for (auto& r : s.rows) r.resize(std::max<std::size_t>(r.size(), width_));
     if (s.row_pointers.size() < static_cast<std::size_t>(max_taps_)) s.row_pointers.resize(max_taps_);
-    return {{padded[0], padded[1], padded[2]}, pad, {s.rows[0].data(), s.rows[1].data()}, s.row_pointers.data()};
+    return {{padded[0], padded[1], padded[2]}, pad, s.row_pointers.data()};
   }
 
   // Calls band_function(y_begin, y_end, scratch) over bands covering [0, rows).
@@ -330,7 +328,6 @@ class CpuBackend final : public ScaleSpaceBackend {
   }
 
   // The response of level i and its candidates, band by band.
-
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
     const cv::Mat1f& smoothed = levels_[i].smoothed;
     const cv::Mat1f& response = levels_[i].response;

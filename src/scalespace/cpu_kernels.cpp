@@ -170,7 +170,7 @@ HWY_INLINE hn::VFromD<D> DifferenceAlong(D d, const DerivativeKernel& k, const f
   return hn::Sub(hn::LoadU(d, row + x + k.radius), hn::LoadU(d, row + x - k.radius));
 }
 
-// The rows y - radius and y + radius of an image `rows` tall, mirrored (Reflect101) into it.
+// Row y of an image `rows` tall, mirrored (Reflect101) into it when it lies outside.
 HWY_INLINE int MirroredRow(int y, int rows) { return stages::border_index(y, rows, stages::Border::Reflect101); }
 
 // The vertical taps of a row from its rows `before` and `after` (radius away, mirrored) and `at`:

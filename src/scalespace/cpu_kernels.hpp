@@ -37,12 +37,11 @@ struct SeparableKernel {
   stages::Border border = stages::Border::Replicate;
 };
 
-// Per-thread work space: each of `padded` holds width + 2*pad floats, each of `rows` width floats, and
-// `row_pointers` as many pointers as the longest vertical kernel.
+// Per-thread work space: each of `padded` holds width + 2*pad floats, and `row_pointers` as many
+// pointers as the longest vertical kernel.
 struct Scratch {
   float* padded[3] = {nullptr, nullptr, nullptr};
   int pad = 0;
-  float* rows[2] = {nullptr, nullptr};
   const float** row_pointers = nullptr;
 };
 
