@@ -80,19 +80,20 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& poi
 }
 
 std::optional<Eigen::Vector3d> PinholeCamera::back_project_near(const Eigen::Vector2d& pixel, const Eigen::Vector3d& near) const {
-  const auto& c = calibration_;
   const Eigen::Vector2d start = near.head<2>() / near.z();
-  const std::optional<Eigen::Vector2d> normalised =
-      undistort(Eigen::Vector2d((pixel.x() - c.cx) / c.fx, (pixel.y() - c.cy) / c.fy), nullptr, &start);
-  if (!normalised) return std::nullopt;
-  return Eigen::Vector3d(normalised->x(), normalised->y(), 1.0);
+  return ray_through(pixel, nullptr, &start);
 }
 
 std::optional<Eigen::Vector3d> PinholeCamera::back_project(const Eigen::Vector2d& pixel, Eigen::Matrix<double, 3, 2>* jacobian) const {
+  return ray_through(pixel, jacobian, nullptr);
+}
+
+std::optional<Eigen::Vector3d> PinholeCamera::ray_through(const Eigen::Vector2d& pixel, Eigen::Matrix<double, 3, 2>* jacobian,
+                                                          const Eigen::Vector2d* start) const {
   const auto& c = calibration_;
   const Eigen::Vector2d distorted((pixel.x() - c.cx) / c.fx, (pixel.y() - c.cy) / c.fy);
   Eigen::Matrix2d undistort_jacobian;
-  const std::optional<Eigen::Vector2d> normalised = undistort(distorted, &undistort_jacobian);
+  const std::optional<Eigen::Vector2d> normalised = undistort(distorted, jacobian ? &undistort_jacobian : nullptr, start);
   if (!normalised) return std::nullopt;
   if (jacobian) {
     jacobian->topRows<2>() = undistort_jacobian * Eigen::Vector2d(1.0 / c.fx, 1.0 / c.fy).asDiagonal();

@@ -44,6 +44,10 @@ class PinholeCamera {
   bool in_image(const Eigen::Vector2d& pixel, double margin = 0.0) const;
 
  private:
+  // back_project and back_project_near: the undistortion started at `start` when given.
+  std::optional<Eigen::Vector3d> ray_through(const Eigen::Vector2d& pixel, Eigen::Matrix<double, 3, 2>* jacobian,
+                                             const Eigen::Vector2d* start) const;
+
   io::Calibration calibration_;
 };
 
