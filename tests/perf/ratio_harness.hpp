@@ -10,8 +10,6 @@
 // whatever machine runs it.
 #pragma once
 
-#include <time.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -27,19 +25,9 @@
 
 #include <gtest/gtest.h>
 
-namespace kazeslam::test {
+#include "support/cpu_clock.hpp"
 
-// What the times of a ratio count.
-enum class TimeBase {
-  // The CPU time of every thread of the process: the time the scheduler gives to other jobs does not
-  // count (on a busy 2-core machine a 3 ms run takes 3 or 7 ms of wall time, depending on whether it
-  // was preempted), and work moved to more threads counts in full, so the ratio does not depend on the
-  // thread count.
-  ProcessCpu,
-  // The CPU time of the calling thread alone: how much work a schedule leaves on the thread that runs it,
-  // such as the tracker's thread in the pipelined schedule, whatever the other threads and jobs do.
-  CallerThreadCpu,
-};
+namespace kazeslam::test {
 
 // One committed ratio: what is compared, its floor and how long to measure it.
 struct RatioCheck {
@@ -67,13 +55,6 @@ inline double injected_slowdown() {
     throw std::invalid_argument(std::string("KAZESLAM_PERF_INJECT_SLOWDOWN=") + text + " (expected a fraction >= 0)");
   }
   return fraction;
-}
-
-// Milliseconds on the clock of the time base, from an arbitrary origin.
-inline double now_ms(TimeBase time) {
-  timespec now{};
-  clock_gettime(time == TimeBase::ProcessCpu ? CLOCK_PROCESS_CPUTIME_ID : CLOCK_THREAD_CPUTIME_ID, &now);
-  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
 }
 
 // The duration of one call in milliseconds, (1 + slowdown) times its own when slowdown > 0: the added

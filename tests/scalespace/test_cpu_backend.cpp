@@ -1,12 +1,11 @@
 // The cpu backend's independence of the thread count, its keeping to a single thread, its agreement with
 // the reference on every compiled instruction set, and its independence of repetition and of size changes
 // (its agreement with the reference on the test images is in test_backend_agreement.cpp).
-#include <ctime>
-
 #include <gtest/gtest.h>
 
 #include "kazeslam/scalespace/detector.hpp"
 #include "support/backend_agreement.hpp"
+#include "support/cpu_clock.hpp"
 #include "support/instruction_sets.hpp"
 #include "support/test_data.hpp"
 #include "support/test_images.hpp"
@@ -30,12 +29,6 @@ TEST(CpuBackend, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
-double cpu_ms(clockid_t clock) {
-  timespec now{};
-  clock_gettime(clock, &now);
-  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
-}
-
 // A one-thread detector does all its work on the calling thread: what the process's other threads spend
 // meanwhile is only the odd idle spin of earlier tests' workers. (TBB gives a thread of its own to an
 // enqueued task even in a one-thread arena; the backend once ran a tenth of its work on it.)
@@ -43,11 +36,11 @@ TEST(CpuBackend, OneThreadMeansOneThread) {
   const cv::Mat image = test::textured_image(640, 480);
   Detector detector({}, BackendKind::Cpu, 1);
   detector.detect(image);
-  const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
-  const double caller_start = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
+  const double process_start = test::now_ms(test::TimeBase::ProcessCpu);
+  const double caller_start = test::now_ms(test::TimeBase::CallerThreadCpu);
   for (int i = 0; i < 10; ++i) detector.detect(image);
-  const double caller = cpu_ms(CLOCK_THREAD_CPUTIME_ID) - caller_start;
-  const double others = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start - caller;
+  const double caller = test::now_ms(test::TimeBase::CallerThreadCpu) - caller_start;
+  const double others = test::now_ms(test::TimeBase::ProcessCpu) - process_start - caller;
   EXPECT_LT(others, 0.05 * caller) << "other threads: " << others << " ms of CPU time, the caller: " << caller;
 }
 
