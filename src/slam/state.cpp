@@ -51,6 +51,7 @@ std::vector<FeatureId> FilterState::add_features(FeatureKind kind, std::size_t c
       mean_.conservativeResize(old_dimension);
       covariance_.conservativeResize(old_dimension, old_dimension);
       slots_.resize(slots_.size() - i);
+      next_id_ -= i;
       throw std::invalid_argument("FilterState::add_feature: block sizes do not match the feature kind and state");
     }
     mean_.segment(n, size) = b.parameters;
