@@ -15,16 +15,17 @@ kazeslam_add_test_binary(perf_tests
   TEST_PREFIX perf.
   PROPERTIES LABELS perf RUN_SERIAL TRUE)
 
-# The same tests with every candidate slowed by 30% must all fail on their floors. The pipeline's ratio
-# moves by more than that with where the host places the two vCPUs (2.08-2.61x measured), so its floor
-# sits lower and is shown to catch a 50% slowdown instead (tests/perf/test_pipeline_ratio.cpp).
-add_test(NAME perf.injected_slowdown_is_caught
-  COMMAND ${CMAKE_COMMAND} -DPERF_TESTS=$<TARGET_FILE:perf_tests> -DSLOWDOWN=0.3 -DFILTER=-PipelineRatio.*
-    -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/injected_slowdown.json
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_injected_slowdown.cmake)
-add_test(NAME perf.injected_pipeline_slowdown_is_caught
-  COMMAND ${CMAKE_COMMAND} -DPERF_TESTS=$<TARGET_FILE:perf_tests> -DSLOWDOWN=0.5 -DFILTER=PipelineRatio.*
-    -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/injected_pipeline_slowdown.json
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_injected_slowdown.cmake)
-set_tests_properties(perf.injected_slowdown_is_caught perf.injected_pipeline_slowdown_is_caught
-  PROPERTIES LABELS perf RUN_SERIAL TRUE TIMEOUT 600)
+# The same tests with every candidate slowed by 30%, 50% and 100%: each check whose floor on this machine
+# kind is committed to catch that slowdown must fail on it (the others skip). Most floors catch 30%;
+# those of ratios that drift by more than that on their own catch 50% or 100%
+# (tests/perf/test_*_ratio*.cpp say which and why).
+foreach(percent 30 50 100)
+  math(EXPR whole "${percent} / 100")
+  math(EXPR hundredths "${percent} % 100")
+  add_test(NAME perf.injected_slowdown_${percent}_is_caught
+    COMMAND ${CMAKE_COMMAND} -DPERF_TESTS=$<TARGET_FILE:perf_tests> -DSLOWDOWN=${whole}.${hundredths}
+      -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/injected_slowdown_${percent}.json
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_injected_slowdown.cmake)
+  set_tests_properties(perf.injected_slowdown_${percent}_is_caught
+    PROPERTIES LABELS perf RUN_SERIAL TRUE TIMEOUT 600 SKIP_REGULAR_EXPRESSION "skipped: no floor")
+endforeach()

@@ -1,6 +1,7 @@
 # Runs every perf test with its candidate slowed by the fraction SLOWDOWN and passes only when each test
 # that ran failed on its floor (the harness's "timing regression" message): a real regression of that
-# size would be caught. A test failing for another reason, or passing, fails this check.
+# size would be caught. A test failing for another reason, or passing, fails this check; the tests the
+# harness skips (their floor here is committed to another slowdown) are left out.
 # FILTER, a gtest filter, picks the tests (default: all).
 #   cmake -DPERF_TESTS=<perf_tests> -DSLOWDOWN=0.3 -DREPORT=<report.json> [-DFILTER=...] -P check_injected_slowdown.cmake
 if(NOT DEFINED FILTER)
@@ -9,15 +10,13 @@ endif()
 set(ENV{KAZESLAM_PERF_INJECT_SLOWDOWN} ${SLOWDOWN})
 file(REMOVE ${REPORT})  # so that a crash cannot leave the last run's report to be read
 execute_process(COMMAND ${PERF_TESTS} --gtest_filter=${FILTER} --gtest_output=json:${REPORT} RESULT_VARIABLE exit_code)
-if(exit_code EQUAL 0)
-  message(FATAL_ERROR "perf_tests passed with a slowdown of ${SLOWDOWN} injected")
-endif()
 if(NOT EXISTS ${REPORT})
   message(FATAL_ERROR "perf_tests wrote no report (exit code ${exit_code})")
 endif()
 
 file(READ ${REPORT} report)
 set(caught 0)
+set(skipped 0)
 string(JSON suite_count LENGTH "${report}" testsuites)
 math(EXPR last_suite "${suite_count} - 1")
 foreach(s RANGE ${last_suite})
@@ -28,6 +27,7 @@ foreach(s RANGE ${last_suite})
     string(JSON test GET "${report}" testsuites ${s} testsuite ${t} name)
     string(JSON result GET "${report}" testsuites ${s} testsuite ${t} result)
     if(result STREQUAL "SKIPPED")
+      math(EXPR skipped "${skipped} + 1")
       continue()
     endif()
     # Without failures the key is absent and the error variable holds the message (NOTFOUND otherwise).
@@ -38,7 +38,16 @@ foreach(s RANGE ${last_suite})
     math(EXPR caught "${caught} + 1")
   endforeach()
 endforeach()
+if(caught EQUAL 0 AND skipped GREATER 0)
+  # The harness skips the checks whose floor on this machine kind is not committed to catch this
+  # slowdown; ctest reports this check as skipped through its SKIP_REGULAR_EXPRESSION.
+  message(STATUS "skipped: no floor on this machine kind is committed to catch a slowdown of ${SLOWDOWN} (${skipped} tests)")
+  return()
+endif()
 if(caught EQUAL 0)
   message(FATAL_ERROR "no perf test ran")
+endif()
+if(exit_code EQUAL 0)
+  message(FATAL_ERROR "perf_tests passed with a slowdown of ${SLOWDOWN} injected")
 endif()
 message(STATUS "every floor caught the slowdown of ${SLOWDOWN} (${caught} tests)")

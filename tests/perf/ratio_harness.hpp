@@ -5,9 +5,18 @@
 // out the time the scheduler gives to other jobs; interleaving spreads what remains of their effect (on
 // the caches and the memory bandwidth) over both sides; the medians ignore the rounds hit hardest.
 //
-// KAZESLAM_PERF_INJECT_SLOWDOWN=f slows every candidate run by the fraction f of its own duration, so
-// that perf.injected_slowdown_is_caught can show that each floor catches a regression of that size on
-// whatever machine runs it.
+// What does not cancel is the kind of machine: the cpu backend's vectors are twice as wide with AVX-512
+// while OpenCV's and the reference's code gains less from it, and the two CPUs this project has run on
+// give ratios up to 2x apart (docs/performance.md, "Timing regression tests"). So each floor is committed
+// per machine kind, the CPU's vendor and the instruction set the cpu backend dispatches to, with the
+// slowdown it is shown to catch there: where a ratio drifts by more than 30% on its own, its floor can
+// only catch a larger regression. A kind with no committed floor is held to the smallest of them: a
+// looser check, which the output says.
+//
+// KAZESLAM_PERF_INJECT_SLOWDOWN=f slows every candidate run by the fraction f of its own duration, and
+// runs only the checks whose floor here is committed to catch that slowdown, so that
+// perf.injected_slowdown_*_is_caught can show that each floor catches what it claims on whatever
+// machine runs it.
 #pragma once
 
 #include <algorithm>
@@ -23,17 +32,61 @@
 #include <utility>
 #include <vector>
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
+#include "kazeslam/scalespace/backend.hpp"
 #include "support/cpu_clock.hpp"
 
 namespace kazeslam::test {
 
-// One committed ratio: what is compared, its floor and how long to measure it.
+// "GenuineIntel AVX3", "AuthenticAMD AVX2": the CPU vendor (from /proc/cpuinfo, "unknown-vendor" where
+// it has none) and the instruction set the cpu backend dispatches to.
+inline const std::string& machine_kind() {
+  static const std::string kind = [] {
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    std::string vendor = "unknown-vendor";
+    for (std::string line; std::getline(cpuinfo, line);) {
+      if (line.rfind("vendor_id", 0) != 0) continue;
+      const std::size_t colon = line.find(':');
+      if (colon != std::string::npos && colon + 2 <= line.size()) vendor = line.substr(colon + 2);
+      break;
+    }
+    return vendor + " " + scalespace::cpu_simd_target();
+  }();
+  return kind;
+}
+
+// A floor, the machine kind it was measured on and the slowdown it is shown to catch there (a fraction
+// of the candidate's time: 0.3, 0.5 or 1.0, the slowdowns the perf.injected_* tests inject).
+struct MachineFloor {
+  std::string machine;  // as machine_kind() names it
+  double floor;
+  double catches = 0.3;
+};
+
+// The floor that holds on this machine: its kind's, else the smallest committed (measured_here false).
+struct FloorHere {
+  MachineFloor committed;
+  bool measured_here;
+};
+
+inline FloorHere floor_here(const std::vector<MachineFloor>& floors) {
+  if (floors.empty()) throw std::invalid_argument("a ratio check needs at least one floor");
+  for (const MachineFloor& f : floors) {
+    if (f.machine == machine_kind()) return {f, true};
+  }
+  const auto smallest = std::min_element(floors.begin(), floors.end(),
+                                         [](const MachineFloor& a, const MachineFloor& b) { return a.floor < b.floor; });
+  return {*smallest, false};
+}
+
+// One committed ratio: what is compared, its floors and how long to measure it.
 struct RatioCheck {
-  std::string name;       // "cpu detect vs OpenCV AKAZE"
-  double floor;           // the test fails when the measured ratio is below it
-  int rounds;             // candidate-baseline pairs measured after the warm-up, at least 1
+  std::string name;                 // "cpu detect vs OpenCV AKAZE"
+  std::vector<MachineFloor> floors;  // the test fails when the measured ratio is below this machine's
+  int rounds;                       // candidate-baseline pairs measured after the warm-up, at least 1
   TimeBase time = TimeBase::ProcessCpu;
   int warmup_rounds = 2;  // pairs run first and not counted: plans, buffers, caches, lazy initialisation
 };
@@ -103,12 +156,13 @@ inline const char* time_base_name(TimeBase time) {
   return time == TimeBase::ProcessCpu ? "CPU time" : "the calling thread's CPU time";
 }
 
-// "cpu detect vs OpenCV AKAZE: 3.61x (floor 3.10x, candidate median 12.40 ms, baseline 44.76 ms of CPU
-// time, 31 rounds)"
-inline std::string describe(const RatioCheck& check, const RatioMeasurement& measured) {
+// "cpu detect vs OpenCV AKAZE: 3.61x (floor 3.10x on GenuineIntel AVX3, candidate median 12.40 ms,
+// baseline 44.76 ms of CPU time, 31 rounds)"
+inline std::string describe(const RatioCheck& check, const FloorHere& floor, const RatioMeasurement& measured) {
   std::ostringstream line;
-  line << std::fixed << std::setprecision(2) << check.name << ": " << measured.ratio << "x (floor " << check.floor
-       << "x, candidate median " << measured.candidate_median_ms << " ms, baseline " << measured.baseline_median_ms
+  line << std::fixed << std::setprecision(2) << check.name << ": " << measured.ratio << "x (floor "
+       << floor.committed.floor << "x " << (floor.measured_here ? "on " : "committed, the smallest: none for ") << machine_kind()
+       << ", candidate median " << measured.candidate_median_ms << " ms, baseline " << measured.baseline_median_ms
        << " ms of " << time_base_name(check.time) << ", " << check.rounds << " rounds";
   if (const double slowdown = injected_slowdown(); slowdown > 0.0) {
     line << ", candidate slowed by " << std::setprecision(0) << 100.0 * slowdown << "% on purpose";
@@ -117,13 +171,26 @@ inline std::string describe(const RatioCheck& check, const RatioMeasurement& mea
   return line.str();
 }
 
-// Measures the ratio, prints its line and fails the test when the ratio is below the floor.
+// Measures the ratio, prints its line and fails the test when the ratio is below this machine's floor.
+// With a slowdown injected it skips unless this machine's floor is committed to catch that slowdown (the
+// smallest floor, on a kind with none of its own, is committed to nothing).
 template <typename Candidate, typename Baseline>
 void expect_ratio_at_least_floor(const RatioCheck& check, Candidate&& candidate, Baseline&& baseline) {
+  const FloorHere floor = floor_here(check.floors);
+  if (const double slowdown = injected_slowdown(); slowdown > 0.0) {
+    if (!floor.measured_here) {
+      GTEST_SKIP() << "no floor measured on " << machine_kind() << " for " << check.name
+                   << ": an injected slowdown shows nothing here";
+    }
+    if (std::abs(slowdown - floor.committed.catches) > 1e-9) {
+      GTEST_SKIP() << check.name << ": its floor on " << machine_kind() << " is committed to catch a slowdown of "
+                   << floor.committed.catches << ", not " << slowdown;
+    }
+  }
   const RatioMeasurement measured = measure_ratio(check, candidate, baseline);
-  const std::string line = describe(check, measured);
+  const std::string line = describe(check, floor, measured);
   std::cout << line << std::endl;
-  EXPECT_GE(measured.ratio, check.floor) << "timing regression: " << line;
+  EXPECT_GE(measured.ratio, floor.committed.floor) << "timing regression: " << line;
 }
 
 }  // namespace kazeslam::test

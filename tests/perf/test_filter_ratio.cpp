@@ -36,12 +36,17 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   std::mt19937_64 random(2);
   std::size_t frame = 0;
   FixedMatrixProduct product;
-  // Measured here with the dispatched covariance kernel: 1.27-1.28x in 4 runs at load 3 (before it, with
-  // Eigen's SSE2 product, 0.88-0.96x in 49 runs, about 5% lower at load 6 to 7.6 than at 1 to 4). A 30%
-  // slower filter measured 1.00-1.01x (at most 1.28 / 1.3 = 0.98x, 1.03x if a quiet machine gives 5% more).
-  // The floor leaves about 9% on either side.
+  // Measured with the dispatched covariance kernel. GenuineIntel AVX3: 1.27-1.28x in 4 runs at load 3
+  // (before it, with Eigen's SSE2 product, 0.88-0.96x in 49 runs, about 5% lower at load 6 to 7.6 than
+  // at 1 to 4); a 30% slower filter 1.00-1.01x (at most 1.28 / 1.3 = 0.98x, 1.03x if a quiet machine gives
+  // 5% more); the floor leaves about 9% on either side. AuthenticAMD AVX2 (2026-12-17): 1.09-1.27x in 9
+  // runs, both sides' times drifting up to 2x over minutes; a 30% slower filter 0.86-1.00x, within that
+  // drift, so the floor there leaves 10% below the smallest ratio and catches a 50% slowdown (at most
+  // 1.27 / 1.5 = 0.85x).
   test::expect_ratio_at_least_floor(
-      {"1-point RANSAC filter frame, 50 inverse-depth features, vs fixed 208x208 matrix product", 1.12, 201},
+      {"1-point RANSAC filter frame, 50 inverse-depth features, vs fixed 208x208 matrix product",
+       {{"GenuineIntel AVX3", 1.12}, {"AuthenticAMD AVX2", 0.98, 0.5}},
+       201},
       [&] { test::predict_and_ransac_update(world, camera, ++frame, random); }, [&] { product.run(); });
 }
 

@@ -58,15 +58,19 @@ void track(const fs::path& directory, Schedule schedule, slam::Detector& detecto
 TEST(PipelineRatio, TrackerThreadWorkAgainstSequential) {
   const RenderedSequence frames;
   const std::unique_ptr<slam::Detector> detector = slam::make_detector("fast");
-  // Measured here (2026-12-14, after the filter's matching and map-management speedups shrank the
-  // pipelined side): 3.44-3.62x in 8 quiet runs, 3.73-3.77x in 4 beside a busy loop. Before those
-  // speedups, 2.45-2.61x here but 2.08x in a CI run on the same machine type (the sequential side 24%
-  // slower, the pipelined 52%: the reader and the tracker slowed each other; our guess: the host had put
-  // the two vCPUs on one core), 15% below the smallest ratio here. A 30% slowdown (2.49-2.57x measured,
-  // at most 3.77 / 1.3 = 2.90x) is therefore within that noise; the floor catches a 50% one (2.22-2.31x
-  // measured, at most 2.51x) and leaves 21% below the smallest ratio here for the CI machine.
+  // Measured on GenuineIntel AVX3 (2026-12-14, after the filter's matching and map-management speedups
+  // shrank the pipelined side): 3.44-3.62x in 8 quiet runs, 3.73-3.77x in 4 beside a busy loop. Before
+  // those speedups, 2.45-2.61x there but 2.08x in a CI run on the same machine type (the sequential side
+  // 24% slower, the pipelined 52%: the reader and the tracker slowed each other; our guess: the host had
+  // put the two vCPUs on one core), 15% below the smallest ratio there. A 30% slowdown (2.49-2.57x
+  // measured, at most 3.77 / 1.3 = 2.90x) is therefore within that noise; the floor catches a 50% one
+  // (2.22-2.31x measured, at most 2.51x) and leaves 21% below the smallest ratio for the CI machine. On
+  // AuthenticAMD AVX2 (2026-12-17): 2.69-3.08x in 8 runs, 50% slower 1.92x (at most 2.05x); its floor
+  // leaves 15% below and 12% above.
   test::expect_ratio_at_least_floor(
-      {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST", 2.70, 9,
+      {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST",
+       {{"GenuineIntel AVX3", 2.70, 0.5}, {"AuthenticAMD AVX2", 2.3, 0.5}},
+       9,
        test::TimeBase::CallerThreadCpu},
       [&] { track(frames.directory(), Schedule::Pipelined, *detector); },
       [&] { track(frames.directory(), Schedule::Sequential, *detector); });
