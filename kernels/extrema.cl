@@ -1,9 +1,24 @@
 // Candidate keypoints: the response maxima above the threshold, strictly above their 8 neighbours,
 // inside the level's border, appended to the level's slice of the candidate buffer through an atomic
 // counter so that only they go back to the host (in arbitrary order: the host sorts them).
-// A candidate is (x, y, response bits), the layout of kazeslam::scalespace::Candidate; the level's
+// A candidate is (x, y, response, dx, dy), the bits of kazeslam::scalespace::Candidate, with the
+// sub-pixel offset of stages::subpixel_offset fitted to the 3x3 neighbourhood the test loaded; the level's
 // counter is counters[level], its slice holds `capacity` candidates from candidate `first`.
 // Work-item (i, j) tests the lanes from column border + i * VECTOR_WIDTH of row border + j.
+// The Newton step to the peak of the quadratic fitted by central differences to the 3x3 neighbourhood
+// of row[0] (up and down: the same column in the rows above and below), (0, 0) where the fit is
+// degenerate: stages::subpixel_offset.
+float2 subpixel_offset(__global const float* up, __global const float* row, __global const float* down) {
+  const float gx = 0.5f * (row[1] - row[-1]);
+  const float gy = 0.5f * (down[0] - up[0]);
+  const float hxx = row[1] + row[-1] - 2.0f * row[0];
+  const float hyy = down[0] + up[0] - 2.0f * row[0];
+  const float hxy = 0.25f * (down[1] + up[-1] - up[1] - down[-1]);
+  const float determinant = hxx * hyy - hxy * hxy;
+  if (determinant == 0.0f) return (float2)(0.0f, 0.0f);
+  return (float2)((-gx * hyy + gy * hxy) / determinant, (-gy * hxx + gx * hxy) / determinant);
+}
+
 __kernel void find_candidates(__global const float* response, layout_t g, int border, float threshold,
                               __global uint* counters, int level, __global int* candidates, int first,
                               uint capacity) {
@@ -25,9 +40,12 @@ __kernel void find_candidates(__global const float* response, layout_t g, int bo
   uint slot = atomic_add(counters + level, count);
   for (int lane = 0; lane < VECTOR_WIDTH && slot < capacity; ++lane) {
     if (!lanes[lane]) continue;
-    __global int* candidate = candidates + 3 * ((size_t)first + slot++);
+    __global int* candidate = candidates + 5 * ((size_t)first + slot++);
+    const float2 offset = subpixel_offset(up + lane, row + lane, down + lane);
     candidate[0] = x + lane;
     candidate[1] = y;
     candidate[2] = as_int(row[lane]);
+    candidate[3] = as_int(offset.x);
+    candidate[4] = as_int(offset.y);
   }
 }

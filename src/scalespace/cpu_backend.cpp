@@ -361,7 +361,8 @@ class CpuBackend final : public ScaleSpaceBackend {
     }
   }
 
-  // Appends the thresholded 3x3 maxima of rows [y_begin, y_end) of level i's response, inside its border.
+  // Appends the thresholded 3x3 maxima of rows [y_begin, y_end) of level i's response, inside its border,
+  // with their sub-pixel offsets.
   void append_maxima(const ScaleSpacePlan& plan, std::size_t i, int y_begin, int y_end, std::vector<Candidate>& out) {
     const cv::Mat1f& r = levels_[i].response;
     const int border = plan.levels[i].border;
@@ -373,7 +374,8 @@ class CpuBackend final : public ScaleSpaceBackend {
                                 static_cast<std::size_t>(r.cols - border), plan.options.threshold, maxima.data());
       for (std::size_t j = 0; j < found; ++j) {
         const auto x = static_cast<int>(maxima[j]);
-        out.push_back({x, y, r(y, x)});
+        const cv::Point2f offset = stages::subpixel_offset(r, x, y);
+        out.push_back({x, y, r(y, x), offset.x, offset.y});
       }
     }
   }

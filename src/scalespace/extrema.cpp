@@ -101,27 +101,12 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceB
     Keypoints& keypoints = per_level_[i];
     keypoints.clear();
     const LevelGeometry& g = plan.levels[i];
-    const cv::Mat1f& det = backend.response(i);
     for (const Candidate& c : candidates[i]) {
       if (!is_kept(i, c)) continue;
-      float dx = 0.0f;
-      float dy = 0.0f;
-      if (plan.options.subpixel) {
-        // Newton step on the quadratic fitted to the response by central differences.
-        const int x = c.x;
-        const int y = c.y;
-        const float gx = 0.5f * (det(y, x + 1) - det(y, x - 1));
-        const float gy = 0.5f * (det(y + 1, x) - det(y - 1, x));
-        const float hxx = det(y, x + 1) + det(y, x - 1) - 2.0f * det(y, x);
-        const float hyy = det(y + 1, x) + det(y - 1, x) - 2.0f * det(y, x);
-        const float hxy = 0.25f * (det(y + 1, x + 1) + det(y - 1, x - 1) - det(y - 1, x + 1) - det(y + 1, x - 1));
-        const float determinant = hxx * hyy - hxy * hxy;
-        if (determinant != 0.0f) {
-          dx = (-gx * hyy + gy * hxy) / determinant;
-          dy = (-gy * hxx + gx * hxy) / determinant;
-        }
-        if (std::fabs(dx) > 1.0f || std::fabs(dy) > 1.0f) continue;  // not a stable extremum
-      }
+      // The backend fitted the offset when it found the candidate (stages::subpixel_offset).
+      const float dx = plan.options.subpixel ? c.dx : 0.0f;
+      const float dy = plan.options.subpixel ? c.dy : 0.0f;
+      if (std::fabs(dx) > 1.0f || std::fabs(dy) > 1.0f) continue;  // not a stable extremum
       const float s = g.octave_scale;
       Keypoint kp;
       kp.x = (static_cast<float>(c.x) + dx) * s + 0.5f * (s - 1.0f);

@@ -34,7 +34,7 @@ namespace {
 
 using opencl::check;
 
-static_assert(sizeof(Candidate) == 3 * sizeof(cl_int), "find_candidates writes Candidate as three 32-bit words");
+static_assert(sizeof(Candidate) == 5 * sizeof(cl_int), "find_candidates writes Candidate as five 32-bit words");
 
 std::size_t round_up(std::size_t n, std::size_t multiple) { return (n + multiple - 1) / multiple * multiple; }
 

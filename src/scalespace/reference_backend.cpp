@@ -61,7 +61,9 @@ class ReferenceBackend final : public ScaleSpaceBackend {
       const int border = plan.levels[i].border;
       for (int y = border; y < r.rows - border; ++y) {
         for (int x = border; x < r.cols - border; ++x) {
-          if (is_candidate(r, x, y, plan.options.threshold)) per_level[i].push_back({x, y, r(y, x)});
+          if (!is_candidate(r, x, y, plan.options.threshold)) continue;
+          const cv::Point2f offset = stages::subpixel_offset(r, x, y);
+          per_level[i].push_back({x, y, r(y, x), offset.x, offset.y});
         }
       }
     }

@@ -199,4 +199,15 @@ cv::Mat1f hessian_response(const cv::Mat1f& smoothed, int s) {
   return det;
 }
 
+cv::Point2f subpixel_offset(const cv::Mat1f& det, int x, int y) {
+  const float gx = 0.5f * (det(y, x + 1) - det(y, x - 1));
+  const float gy = 0.5f * (det(y + 1, x) - det(y - 1, x));
+  const float hxx = det(y, x + 1) + det(y, x - 1) - 2.0f * det(y, x);
+  const float hyy = det(y + 1, x) + det(y - 1, x) - 2.0f * det(y, x);
+  const float hxy = 0.25f * (det(y + 1, x + 1) + det(y - 1, x - 1) - det(y - 1, x + 1) - det(y + 1, x - 1));
+  const float determinant = hxx * hyy - hxy * hxy;
+  if (determinant == 0.0f) return {0.0f, 0.0f};
+  return {(-gx * hyy + gy * hxy) / determinant, (-gy * hxx + gx * hxy) / determinant};
+}
+
 }  // namespace kazeslam::scalespace::stages

@@ -22,11 +22,15 @@ struct LevelImages {
   cv::Mat1f response;  // scale-normalised Hessian determinant of `smoothed`
 };
 
-// A pixel whose response is above the threshold and strictly above its 8 neighbours.
+// A pixel whose response is above the threshold and strictly above its 8 neighbours, with the offset of
+// the response's peak (stages::subpixel_offset), which the backend computes as it finds the candidate,
+// while the response around it is in cache.
 struct Candidate {
   int x = 0;
   int y = 0;
   float response = 0.0f;
+  float dx = 0.0f;
+  float dy = 0.0f;
 };
 
 // Milliseconds spent in each stage of the last computation.

@@ -80,4 +80,9 @@ std::vector<float> derivative_difference_kernel(int s);
 // det = (Lxx Lyy - Lxy^2) s^4 with Lxx = Dx(Dx(L)), Lxy = Dy(Dx(L)), Lyy = Dy(Dy(L)).
 cv::Mat1f hessian_response(const cv::Mat1f& smoothed, int s);
 
+// The offset from (x, y) to the peak of the quadratic fitted to det by central differences on its 3x3
+// neighbourhood (one Newton step), (0, 0) where the fit is degenerate: the sub-pixel refinement of a
+// candidate. (x, y) must have all 8 neighbours inside det.
+cv::Point2f subpixel_offset(const cv::Mat1f& det, int x, int y);
+
 }  // namespace kazeslam::scalespace::stages
