@@ -103,7 +103,7 @@ Keypoints Detector::detect(const cv::Mat& image, const cv::Mat& mask) {
     backend_->compute(*plan_, input_, times_);
     backend_->find_candidates(*plan_, candidates_, times_);
     Stopwatch clock;
-    keypoints = selector_.select(*plan_, *backend_, candidates_);
+    keypoints = selector_.select(*plan_, candidates_);
     if (!mask.empty()) {
       std::erase_if(keypoints, [&](const Keypoint& kp) {
         const int x = std::clamp(static_cast<int>(std::lround(kp.x)), 0, mask.cols - 1);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <bit>
 #include <optional>
+#include <stdexcept>
 
 #include <tbb/parallel_for.h>
 
@@ -37,19 +38,32 @@ std::optional<Pixel> first_kept_neighbour(const OccupancyMask& kept, int x, int 
 
 }  // namespace
 
-Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const ScaleSpaceBackend& backend,
-                                   const std::vector<std::vector<Candidate>>& candidates) {
+Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const std::vector<std::vector<Candidate>>& candidates) {
   const std::size_t n = plan.level_count();
   kept_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const LevelGeometry& g = plan.levels[i];
     if (kept_[i].height() != g.height || kept_[i].width() != g.width) kept_[i] = OccupancyMask(g.width, g.height);
   }
-  const auto response = [&](std::size_t level, Pixel p) { return backend.response(level)(p.y, p.x); };
+  // A kept pixel is a candidate: its response comes from the candidates of its row, a few entries in
+  // cache, rather than from the level's response image, a cache miss far from the last one (4000 of them
+  // a frame at 640x480).
+  row_first_.resize(n);
+  const auto response = [&](std::size_t level, Pixel p) {
+    const std::vector<Candidate>& row_candidates = candidates[level];
+    for (int k = row_first_[level][p.y]; k < row_first_[level][p.y + 1]; ++k) {
+      if (row_candidates[k].x == p.x) return row_candidates[k].response;
+    }
+    throw std::logic_error("a kept pixel that is not a candidate: the candidates are not in raster order");
+  };
 
   // Same level: a candidate replaces the first kept neighbour it beats, and is dropped otherwise.
   // Levels are independent here.
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    std::vector<int>& first = row_first_[i];
+    first.assign(static_cast<std::size_t>(plan.levels[i].height) + 1, 0);
+    for (const Candidate& c : candidates[i]) ++first[c.y + 1];
+    for (std::size_t y = 1; y < first.size(); ++y) first[y] += first[y - 1];
     const int r = plan.levels[i].derivative_radius;
     for (const Candidate& c : candidates[i]) {
       if (const auto rival = first_kept_neighbour(kept_[i], c.x, c.y, r)) {

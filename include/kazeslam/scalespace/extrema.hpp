@@ -53,12 +53,13 @@ class OccupancyMask {
 // whatever the thread count.
 class KeypointSelector {
  public:
-  Keypoints select(const ScaleSpacePlan& plan, const ScaleSpaceBackend& backend,
-                   const std::vector<std::vector<Candidate>>& candidates);
+  // candidates[i]: level i's candidates in raster order.
+  Keypoints select(const ScaleSpacePlan& plan, const std::vector<std::vector<Candidate>>& candidates);
 
  private:
   std::vector<OccupancyMask> kept_;
   std::vector<std::vector<std::uint8_t>> was_kept_;  // per level, per candidate
+  std::vector<std::vector<int>> row_first_;          // per level: index of each row's first candidate
   std::vector<Keypoints> per_level_;
 };
 
