@@ -41,11 +41,11 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   // - GenuineIntel AVX3 (2026-12-14), 12 runs, 4 of them beside a busy loop: 4.64-4.86x (OpenCV 42-44 ms,
   //   ours 8.7-9.3 ms: more than its 6.1 ms in a loop of its own, since each round first refills the
   //   caches the baseline evicted). A 30% slower cpu backend: at most 4.86 / 1.3 = 3.74x.
-  // - AuthenticAMD AVX2 (an EPYC, 2026-12-17), 8 runs: 6.26-6.71x (OpenCV 88-101 ms, ours 13.5-15.4 ms);
-  //   30% slower: 4.96-5.05x measured, at most 5.16x.
+  // - AuthenticAMD AVX2 (an EPYC, 2026-12-17), 15 runs: 6.26-6.99x (OpenCV 88-104 ms, ours 13.5-15.4 ms);
+  //   30% slower: 4.96-5.42x measured (the higher ones after the selection's speedup), at most 5.38x.
   // Each floor leaves about 10% on either side.
   test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 4.2}, {"AuthenticAMD AVX2", 5.7}},
+                                     {{"GenuineIntel AVX3", 4.2}, {"AuthenticAMD AVX2", 5.8}},
                                      31},
                                     [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
 }
@@ -59,10 +59,11 @@ TEST(DetectRatio, CpuAgainstReference) {
   // a 30% slower cpu backend measures at most 13.83x; the floor leaves about 10% on either side. On
   // AuthenticAMD AVX2 (2026-12-17) the reference's time drifts over minutes between 360 and 560 ms of
   // CPU time while ours stays within 5% (its many full-image passes stream from the L3 the VM shares):
-  // 24.8-39.4x in 18 runs. No floor separates a 30% or 50% slowdown from that drift (39.4 / 1.5 = 26.3x);
-  // the floor there leaves 11% below the smallest ratio and catches a 2x slowdown (at most 19.7x).
+  // 22.2-39.4x in 21 runs. No floor separates a 30%, 50% or even 100% slowdown from that drift (39.4 / 2 =
+  // 19.7x); the floor there leaves 14% below the smallest ratio and catches a 150% slowdown (2.5 times
+  // the time: at most 15.8x).
   test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 15.5}, {"AuthenticAMD AVX2", 22.0, 1.0}},
+                                     {{"GenuineIntel AVX3", 15.5}, {"AuthenticAMD AVX2", 19.0, 1.5}},
                                      11},
                                     [&] { cpu.detect(image); }, [&] { reference.detect(image); });
 }
