@@ -407,8 +407,9 @@ std::size_t LocalMaximaRow(const float* up, const float* row, const float* down,
   for_each_block(end - begin, [&](auto d, std::size_t offset) KAZESLAM_LANE_BODY {
     const std::size_t x = begin + offset;
     const auto v = hn::LoadU(d, row + x);
+    // No early exit below the threshold: which vectors have a lane above it follows the image's texture,
+    // so that branch was mispredicted about as often as taken, and cost more than the loads it saved.
     auto is_max = hn::Gt(v, hn::Set(d, threshold));
-    if (hn::AllFalse(d, is_max)) return;  // most of a level is below the threshold
     for (const float* r : {up, row, down}) {
       is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x - 1)));
       is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x + 1)));
