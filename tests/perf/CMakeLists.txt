@@ -11,6 +11,7 @@ kazeslam_add_test_binary(perf_tests
     test_detect_ratios.cpp
     test_filter_ratio.cpp
     test_pipeline_ratio.cpp
+    test_ratio_harness.cpp
   LIBRARIES kazeslam::scalespace kazeslam::slam kazeslam::pipeline kazeslam::render opencv_features2d opencv_imgcodecs opencv_imgproc
   TEST_PREFIX perf.
   PROPERTIES LABELS perf RUN_SERIAL TRUE)
@@ -18,12 +19,12 @@ kazeslam_add_test_binary(perf_tests
 # The same tests with every candidate slowed by 30%, 50% and 150%: each check whose floor on this machine
 # kind is committed to catch that slowdown must fail on it (the others skip). Most floors catch 30%;
 # those of ratios that drift by more than that on their own catch 50% or 150%
-# (tests/perf/test_*_ratio*.cpp say which and why).
+# (tests/perf/test_*_ratio*.cpp say which and why). The harness's own tests time nothing and are left out.
 foreach(percent 30 50 150)
   math(EXPR whole "${percent} / 100")
   math(EXPR hundredths "${percent} % 100")
   add_test(NAME perf.injected_slowdown_${percent}_is_caught
-    COMMAND ${CMAKE_COMMAND} -DPERF_TESTS=$<TARGET_FILE:perf_tests> -DSLOWDOWN=${whole}.${hundredths}
+    COMMAND ${CMAKE_COMMAND} -DPERF_TESTS=$<TARGET_FILE:perf_tests> -DSLOWDOWN=${whole}.${hundredths} -DFILTER=-RatioHarness.*
       -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/injected_slowdown_${percent}.json
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_injected_slowdown.cmake)
   set_tests_properties(perf.injected_slowdown_${percent}_is_caught
