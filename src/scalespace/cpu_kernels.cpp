@@ -4,6 +4,7 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 
 #include <algorithm>
+#include <type_traits>
 
 #include <hwy/highway.h>
 #include <hwy/contrib/math/math-inl.h>
@@ -156,17 +157,19 @@ HWY_INLINE V Conductivity(D d, V ratio, Diffusivity diffusivity) {
 }
 
 // The taps of a DerivativeKernel: smoothing (edge, centre, edge) and difference (-1, 0, 1), on vectors
-// `radius` apart, or along a padded row.
+// `radius` apart, or along a padded row. The kernel is passed by value down to the loops: held by
+// reference, its taps were loaded again for every vector, since the compiler cannot prove that the rows
+// the loops write do not alias it.
 template <class D, class V>
-HWY_INLINE V Smooth(D d, const DerivativeKernel& k, V before, V at, V after) {
+HWY_INLINE V Smooth(D d, DerivativeKernel k, V before, V at, V after) {
   return hn::MulAdd(hn::Set(d, k.edge), hn::Add(before, after), hn::Mul(hn::Set(d, k.centre), at));
 }
 template <class D>
-HWY_INLINE hn::VFromD<D> SmoothAlong(D d, const DerivativeKernel& k, const float* row, std::size_t x) {
+HWY_INLINE hn::VFromD<D> SmoothAlong(D d, DerivativeKernel k, const float* row, std::size_t x) {
   return Smooth(d, k, hn::LoadU(d, row + x - k.radius), hn::LoadU(d, row + x), hn::LoadU(d, row + x + k.radius));
 }
 template <class D>
-HWY_INLINE hn::VFromD<D> DifferenceAlong(D d, const DerivativeKernel& k, const float* row, std::size_t x) {
+HWY_INLINE hn::VFromD<D> DifferenceAlong(D d, DerivativeKernel k, const float* row, std::size_t x) {
   return hn::Sub(hn::LoadU(d, row + x + k.radius), hn::LoadU(d, row + x - k.radius));
 }
 
@@ -176,7 +179,7 @@ HWY_INLINE int MirroredRow(int y, int rows) { return stages::border_index(y, row
 // The vertical taps of a row from its rows `before` and `after` (radius away, mirrored) and `at`:
 // smoothing into `smoothed`, difference into `differenced`, both rows padded by at least the radius and
 // extended into it, sharing the loads of the three rows.
-HWY_INLINE void VerticalTaps(const float* before, const float* at, const float* after, const DerivativeKernel& k,
+HWY_INLINE void VerticalTaps(const float* before, const float* at, const float* after, DerivativeKernel k,
                              int width, float* smoothed, float* differenced) {
   for_each_block(static_cast<std::size_t>(width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
     const auto b = hn::LoadU(d, before + x);
@@ -191,7 +194,7 @@ HWY_INLINE void VerticalTaps(const float* before, const float* at, const float* 
 // Calls op(d, x, dx, dy) along row y of src, with dx = Dx src (smoothing down, difference across) and
 // dy = Dy src for the derivative kernel k. Uses the first two padded scratch rows.
 template <class Op>
-HWY_INLINE void DerivativesRow(const Plane& src, const DerivativeKernel& k, int y, const Scratch& scratch, const Op& op) {
+HWY_INLINE void DerivativesRow(const Plane& src, DerivativeKernel k, int y, const Scratch& scratch, const Op& op) {
   float* smoothed = scratch.padded[0] + scratch.pad;
   float* differenced = scratch.padded[1] + scratch.pad;
   VerticalTaps(src.row(MirroredRow(y - k.radius, src.height)), src.row(y),
@@ -253,8 +256,9 @@ void HalveRows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
   }
 }
 
-void HessianRows(const Plane& smoothed, const DerivativeKernel& k, float scale, int y_begin, int y_end,
+void HessianRows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
                  const Scratch& scratch, float* derivative_ring, const Plane& det) {
+  const DerivativeKernel k = kernel;  // a local, kept in registers (see Smooth)
   const int rows = smoothed.height;
   const int width = smoothed.width;
   // Lx and Ly of the rows y - radius .. y + radius that row y's second derivatives read (mirrored rows
@@ -358,13 +362,24 @@ void FedBand(const Plane& start, const Conductivities& conductivities, const flo
   const auto conductivity = [&](int y) { return scratch.conductivities + (y % 2) * stride; };
   const Plane& smoothed = conductivities.smoothed;
   const float inv_k2 = 1.0f / (conductivities.k * conductivities.k);
+  // The diffusivity is a compile-time constant of each row's loop: read per vector, its switch cost
+  // about as much as g() itself.
   const auto compute_conductivity = [&](int y) {
     float* out = conductivity(y);
-    DerivativesRow(smoothed, conductivities.scharr, y, scratch.derivatives,
-                   [&](auto d, std::size_t x, auto gx, auto gy) KAZESLAM_LANE_BODY {
-                     const auto ratio = hn::Mul(hn::MulAdd(gx, gx, hn::Mul(gy, gy)), hn::Set(d, inv_k2));
-                     hn::StoreU(Conductivity(d, ratio, conductivities.diffusivity), d, out + x);
-                   });
+    const auto row_with = [&](auto diffusivity) {
+      DerivativesRow(smoothed, conductivities.scharr, y, scratch.derivatives,
+                     [&](auto d, std::size_t x, auto gx, auto gy) KAZESLAM_LANE_BODY {
+                       const auto ratio = hn::Mul(hn::MulAdd(gx, gx, hn::Mul(gy, gy)), hn::Set(d, inv_k2));
+                       hn::StoreU(Conductivity(d, ratio, diffusivity()), d, out + x);
+                     });
+    };
+    using D = Diffusivity;
+    switch (conductivities.diffusivity) {
+      case D::PeronaMalikG1: return row_with(std::integral_constant<D, D::PeronaMalikG1>{});
+      case D::PeronaMalikG2: return row_with(std::integral_constant<D, D::PeronaMalikG2>{});
+      case D::Weickert: return row_with(std::integral_constant<D, D::Weickert>{});
+      case D::Charbonnier: return row_with(std::integral_constant<D, D::Charbonnier>{});
+    }
   };
 
   // Step j computes rows [first[j], end[j]): the band's rows plus, for the later steps' needs, one row
