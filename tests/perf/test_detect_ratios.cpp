@@ -37,15 +37,19 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   Detector cpu({}, BackendKind::Cpu, 1);
   const cv::Ptr<cv::AKAZE> akaze = cv::AKAZE::create();
   std::vector<cv::KeyPoint> akaze_keypoints;
-  // Measured (after the FED wavefront and the fused kernels), OpenCV's CPU time against ours:
-  // - GenuineIntel AVX3 (2026-12-14), 12 runs, 4 of them beside a busy loop: 4.64-4.86x (OpenCV 42-44 ms,
-  //   ours 8.7-9.3 ms: more than its 6.1 ms in a loop of its own, since each round first refills the
-  //   caches the baseline evicted). A 30% slower cpu backend: at most 4.86 / 1.3 = 3.74x.
-  // - AuthenticAMD AVX2 (an EPYC, 2026-12-17), 15 runs: 6.26-6.99x (OpenCV 88-104 ms, ours 13.5-15.4 ms);
-  //   30% slower: 4.96-5.42x measured (the higher ones after the selection's speedup), at most 5.38x.
-  // Each floor leaves about 10% on either side.
+  // Measured, OpenCV's CPU time against ours:
+  // - GenuineIntel AVX3 (2026-12-14, after the FED wavefront and the fused kernels), 12 runs, 4 of them
+  //   beside a busy loop: 4.64-4.86x (OpenCV 42-44 ms, ours 8.7-9.3 ms: more than its 6.1 ms in a loop of
+  //   its own, since each round first refills the caches the baseline evicted). The cpu backend has got
+  //   faster since (2026-12-17: the selection's and the kernels' speedups, 12-20% on the AMD VM) and no
+  //   Intel machine was at hand to measure it: the ratio can only have risen, so the floor still holds,
+  //   but a 30% slowdown may no longer fall below it. Until it is re-measured it is committed to catch
+  //   50%: at most 4.86 x 1.2 / 1.5 = 3.9x if ours got as much faster there as on the AMD VM (20%).
+  // - AuthenticAMD AVX2 (an EPYC, 2026-12-17, after those speedups), 4 runs: 7.56-8.02x (OpenCV 62-91 ms,
+  //   ours 8.3-11.6 ms; 6.26-6.99x in 15 runs before them); 30% slower: 6.12-6.14x measured, at most
+  //   6.17x. The floor leaves about 10% on either side.
   test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 4.2}, {"AuthenticAMD AVX2", 5.8}},
+                                     {{"GenuineIntel AVX3", 4.2, 0.5}, {"AuthenticAMD AVX2", 6.8}},
                                      31},
                                     [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
 }
@@ -56,14 +60,16 @@ TEST(DetectRatio, CpuAgainstReference) {
   Detector cpu({}, BackendKind::Cpu, 1);
   Detector reference({}, BackendKind::Reference, 1);
   // Measured on GenuineIntel AVX3 (2026-12-14): 17.24-17.98x in 12 runs, 4 of them beside a busy loop, so
-  // a 30% slower cpu backend measures at most 13.83x; the floor leaves about 10% on either side. On
-  // AuthenticAMD AVX2 (2026-12-17) the reference's time drifts over minutes between 360 and 560 ms of
-  // CPU time while ours stays within 5% (its many full-image passes stream from the L3 the VM shares):
-  // 22.2-39.4x in 21 runs. No floor separates a 30%, 50% or even 100% slowdown from that drift (39.4 / 2 =
-  // 19.7x); the floor there leaves 14% below the smallest ratio and catches a 150% slowdown (2.5 times
-  // the time: at most 15.8x).
+  // a 30% slower cpu backend measured at most 13.83x; the floor leaves about 10% on either side. As
+  // above, the cpu backend got faster since, with no Intel machine to re-measure on, so the floor is
+  // committed to catch 50% there: at most 17.98 x 1.2 / 1.5 = 14.4x with the AMD VM's 20%. On AuthenticAMD AVX2
+  // (2026-12-17) the reference's time drifts over minutes between 220 and 560 ms of CPU time while ours
+  // stays within 10-15% (its many full-image passes stream from the L3 the VM shares): 22.2-39.4x in 21
+  // runs before the speedups, 26.4-35.9x in 4 after. No floor separates a 30%, 50% or even 100% slowdown
+  // from that drift (39.4 / 2 = 19.7x); the floor there leaves 14% below the smallest ratio and catches a
+  // 150% slowdown (2.5 times the time: at most 15.8x before the speedups, 14.4x after).
   test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 15.5}, {"AuthenticAMD AVX2", 19.0, 1.5}},
+                                     {{"GenuineIntel AVX3", 15.5, 0.5}, {"AuthenticAMD AVX2", 19.0, 1.5}},
                                      11},
                                     [&] { cpu.detect(image); }, [&] { reference.detect(image); });
 }
