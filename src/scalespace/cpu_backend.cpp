@@ -168,6 +168,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<float> derivative_ring;
     std::vector<std::uint32_t> maxima;
     std::vector<std::int32_t> bins;
+    std::vector<long> histogram;
   };
 
   // Allocates the buffers and kernels of a plan geometry; a no-op while the geometry stays the same.
@@ -245,20 +246,22 @@ class CpuBackend final : public ScaleSpaceBackend {
         },
         [](float a, float b) { return std::max(a, b); });
     if (max_magnitude == 0.0f) return stages::kFlatImageContrast;
-    const std::vector<long> histogram = tbb::parallel_reduce(
-        interior, std::vector<long>(bins, 0),
-        [&](const tbb::blocked_range<int>& band, std::vector<long> h) {
-          std::vector<std::int32_t>& bin_row = scratch_.local().bins;
-          bin_row.resize(image.cols);
-          cpu::histogram_rows(plane(magnitude_), band.begin(), band.end(), max_magnitude, bins, h.data(),
-                              bin_row.data());
-          return h;
-        },
-        [](std::vector<long> a, const std::vector<long>& b) {
-          for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
-          return a;
-        });
-    return stages::contrast_from_histogram(histogram, max_magnitude, percentile);
+    // Each thread counts into a histogram of its own, kept across frames and zeroed as it is summed, so
+    // that no frame allocates one (a reduction's copies would).
+    tbb::parallel_for(interior, [&](const tbb::blocked_range<int>& band) {
+      ScratchStorage& storage = scratch_.local();
+      storage.histogram.resize(bins, 0);
+      storage.bins.resize(image.cols);
+      cpu::histogram_rows(plane(magnitude_), band.begin(), band.end(), max_magnitude, bins,
+                          storage.histogram.data(), storage.bins.data());
+    });
+    histogram_.assign(bins, 0);
+    for (ScratchStorage& storage : scratch_) {
+      std::vector<long>& counts = storage.histogram;
+      for (std::size_t i = 0; i < counts.size() && i < histogram_.size(); ++i) histogram_[i] += counts[i];
+      std::fill(counts.begin(), counts.end(), 0);
+    }
+    return stages::contrast_from_histogram(histogram_, max_magnitude, percentile);
   }
 
   // Area resampling (an exact 2x2 mean when the sizes halve evenly), vertical taps then horizontal.
@@ -396,6 +399,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   cv::Mat1f magnitude_;
   cv::Mat1f smoothed_input_;
   tbb::enumerable_thread_specific<ScratchStorage> scratch_;
+  std::vector<long> histogram_;  // the contrast factor's, summed over the threads
   std::vector<std::vector<Candidate>> candidates_;
   // Per level, the candidates of each response band (the levels' responses run concurrently).
   std::vector<std::vector<std::vector<Candidate>>> band_candidates_;
