@@ -1,10 +1,3 @@
-// Candidate keypoints: the response maxima above the threshold, strictly above their 8 neighbours,
-// inside the level's border, appended to the level's slice of the candidate buffer through an atomic
-// counter so that only they go back to the host (in arbitrary order: the host sorts them).
-// A candidate is (x, y, response, dx, dy), the bits of kazeslam::scalespace::Candidate, with the
-// sub-pixel offset of stages::subpixel_offset fitted to the 3x3 neighbourhood the test loaded; the level's
-// counter is counters[level], its slice holds `capacity` candidates from candidate `first`.
-// Work-item (i, j) tests the lanes from column border + i * VECTOR_WIDTH of row border + j.
 // The Newton step to the peak of the quadratic fitted by central differences to the 3x3 neighbourhood
 // of row[0] (up and down: the same column in the rows above and below), (0, 0) where the fit is
 // degenerate: stages::subpixel_offset.
@@ -19,6 +12,13 @@ float2 subpixel_offset(__global const float* up, __global const float* row, __gl
   return (float2)((-gx * hyy + gy * hxy) / determinant, (-gy * hxx + gx * hxy) / determinant);
 }
 
+// Candidate keypoints: the response maxima above the threshold, strictly above their 8 neighbours,
+// inside the level's border, appended to the level's slice of the candidate buffer through an atomic
+// counter so that only they go back to the host (in arbitrary order: the host sorts them).
+// A candidate is (x, y, response, dx, dy), the bits of kazeslam::scalespace::Candidate, with the
+// sub-pixel offset of stages::subpixel_offset fitted to the 3x3 neighbourhood the test loaded; the level's
+// counter is counters[level], its slice holds `capacity` candidates from candidate `first`.
+// Work-item (i, j) tests the lanes from column border + i * VECTOR_WIDTH of row border + j.
 __kernel void find_candidates(__global const float* response, layout_t g, int border, float threshold,
                               __global uint* counters, int level, __global int* candidates, int first,
                               uint capacity) {

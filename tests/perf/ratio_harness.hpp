@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -31,8 +32,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <fstream>
 
 #include <gtest/gtest.h>
 
