@@ -16,11 +16,11 @@ kazeslam_add_test_binary(perf_tests
   TEST_PREFIX perf.
   PROPERTIES LABELS perf RUN_SERIAL TRUE)
 
-# The same tests with every candidate slowed by 30%, 50% and 150%: each check whose floor on this machine
+# The same tests with every candidate slowed by 30%, 50% and 300%: each check whose floor on this machine
 # kind is committed to catch that slowdown must fail on it (the others skip). Most floors catch 30%;
-# those of ratios that drift by more than that on their own catch 50% or 150%
+# those of ratios that drift by more than that on their own catch 50% or 300%
 # (tests/perf/test_*_ratio*.cpp say which and why). The harness's own tests time nothing and are left out.
-foreach(percent 30 50 150)
+foreach(percent 30 50 300)
   math(EXPR whole "${percent} / 100")
   math(EXPR hundredths "${percent} % 100")
   add_test(NAME perf.injected_slowdown_${percent}_is_caught

@@ -58,7 +58,7 @@ inline const std::string& machine_kind() {
 }
 
 // A floor, the machine kind it was measured on and the slowdown it is shown to catch there (a fraction
-// of the candidate's time: 0.3, 0.5 or 1.5, the slowdowns the perf.injected_* tests inject).
+// of the candidate's time: 0.3, 0.5 or 3, the slowdowns the perf.injected_* tests inject).
 struct MachineFloor {
   std::string machine;  // as machine_kind() names it
   double floor;

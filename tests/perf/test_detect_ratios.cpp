@@ -65,11 +65,12 @@ TEST(DetectRatio, CpuAgainstReference) {
   // committed to catch 50% there: at most 17.98 x 1.2 / 1.5 = 14.4x with the AMD VM's 20%. On AuthenticAMD AVX2
   // (2026-12-17) the reference's time drifts over minutes between 220 and 560 ms of CPU time while ours
   // stays within 10-15% (its many full-image passes stream from the L3 the VM shares): 22.2-39.4x in 21
-  // runs before the speedups, 26.4-35.9x in 4 after. No floor separates a 30%, 50% or even 100% slowdown
-  // from that drift (39.4 / 2 = 19.7x); the floor there leaves 14% below the smallest ratio and catches a
-  // 150% slowdown (2.5 times the time: at most 15.8x before the speedups, 14.4x after).
+  // runs before the speedups, 26.4-35.9x in 4 after, and up to 48x in a CI run (the reference at 503
+  // ms, ours 10.4). No floor separates a 30%, 50%, 100% or even 150% slowdown from that drift (the
+  // clean-clone run measured 19.4x with ours 2.5 times slower, above the floor); the floor there leaves
+  // 14% below the smallest ratio and catches a 4x slowdown (a fraction of 3: at most 48 / 4 = 12x).
   test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 15.5, 0.5}, {"AuthenticAMD AVX2", 19.0, 1.5}},
+                                     {{"GenuineIntel AVX3", 15.5, 0.5}, {"AuthenticAMD AVX2", 19.0, 3.0}},
                                      11},
                                     [&] { cpu.detect(image); }, [&] { reference.detect(image); });
 }
