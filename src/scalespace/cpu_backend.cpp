@@ -25,42 +25,18 @@ namespace {
 
 using stages::Border;
 
-// A 1-D kernel as (offset, weight) pairs without its zero weights, owning the arrays cpu::Taps points to.
-struct OwnedTaps {
-  std::vector<int> offsets;
-  std::vector<float> weights;
+// A Gaussian as cpu::SymmetricKernel's half: the centre weight, then those at distance 1, 2, ...
+struct GaussianKernel {
+  std::vector<float> half;
 
-  OwnedTaps() = default;
-  explicit OwnedTaps(const std::vector<float>& kernel) {
-    const int radius = static_cast<int>(kernel.size()) / 2;
-    for (int i = 0; i < static_cast<int>(kernel.size()); ++i) {
-      if (kernel[i] != 0.0f) {
-        offsets.push_back(i - radius);
-        weights.push_back(kernel[i]);
-      }
-    }
+  GaussianKernel() = default;
+  GaussianKernel(int size, float sigma) {
+    const std::vector<float> k = stages::gaussian_kernel(size, sigma);
+    half.assign(k.begin() + size / 2, k.end());
   }
-  int radius() const {
-    int r = 0;
-    for (int o : offsets) r = std::max(r, std::abs(o));
-    return r;
-  }
-  cpu::Taps view() const { return {offsets.data(), weights.data(), static_cast<int>(offsets.size())}; }
+  int radius() const { return static_cast<int>(half.size()) - 1; }
+  cpu::SymmetricKernel view() const { return {half.data(), radius()}; }
 };
-
-struct OwnedKernel {
-  OwnedTaps vertical;
-  OwnedTaps horizontal;
-  Border border = Border::Replicate;
-
-  cpu::SeparableKernel view() const { return {vertical.view(), horizontal.view(), border}; }
-  int taps() const { return std::max(vertical.radius(), horizontal.radius()) * 2 + 1; }
-};
-
-OwnedKernel gaussian(int size, float sigma) {
-  const std::vector<float> k = stages::gaussian_kernel(size, sigma);
-  return {OwnedTaps(k), OwnedTaps(k), Border::Replicate};
-}
 
 // Milliseconds that f() takes.
 template <class F>
@@ -177,10 +153,10 @@ class CpuBackend final : public ScaleSpaceBackend {
     prepared_ = plan;
     width_ = plan.width;
 
-    base_gaussian_ = gaussian(plan.base_kernel_size, plan.options.sigma0);
-    unit_gaussian_ = gaussian(5, 1.0f);
+    base_gaussian_ = GaussianKernel(plan.base_kernel_size, plan.options.sigma0);
+    unit_gaussian_ = GaussianKernel(5, 1.0f);
 
-    max_taps_ = std::max(base_gaussian_.taps(), unit_gaussian_.taps());
+    max_taps_ = 2 * std::max(base_gaussian_.radius(), unit_gaussian_.radius()) + 1;
     levels_.assign(plan.level_count(), {});
     evolved_storage_.assign(plan.level_count(), {});
     candidates_.assign(plan.level_count(), {});
@@ -227,9 +203,10 @@ class CpuBackend final : public ScaleSpaceBackend {
     });
   }
 
-  void filter(const cv::Mat1f& src, const OwnedKernel& k, cv::Mat1f& dst) {
+  // The Gaussians replicate the border, as AKAZE's.
+  void filter(const cv::Mat1f& src, const GaussianKernel& k, cv::Mat1f& dst) {
     for_each_band(src.rows, src.cols, [&](int y0, int y1, const cpu::Scratch& s) {
-      cpu::filter_rows(plane(src), k.view(), y0, y1, s, plane(dst));
+      cpu::filter_rows(plane(src), k.view(), Border::Replicate, y0, y1, s, plane(dst));
     });
   }
 
@@ -250,7 +227,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     // that no frame allocates one (a reduction's copies would).
     tbb::parallel_for(interior, [&](const tbb::blocked_range<int>& band) {
       ScratchStorage& storage = scratch_.local();
-      storage.histogram.resize(bins, 0);
+      storage.histogram.resize(static_cast<std::size_t>(cpu::kHistogramCopies) * bins, 0);
       storage.bins.resize(image.cols);
       cpu::histogram_rows(plane(magnitude_), band.begin(), band.end(), max_magnitude, bins,
                           storage.histogram.data(), storage.bins.data());
@@ -258,7 +235,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     histogram_.assign(bins, 0);
     for (ScratchStorage& storage : scratch_) {
       std::vector<long>& counts = storage.histogram;
-      for (std::size_t i = 0; i < counts.size() && i < histogram_.size(); ++i) histogram_[i] += counts[i];
+      for (std::size_t i = 0; i < counts.size(); ++i) histogram_[i % histogram_.size()] += counts[i];
       std::fill(counts.begin(), counts.end(), 0);
     }
     return stages::contrast_from_histogram(histogram_, max_magnitude, percentile);
@@ -386,8 +363,8 @@ class CpuBackend final : public ScaleSpaceBackend {
   std::optional<ScaleSpacePlan> prepared_;
   int width_ = 0;
   int max_taps_ = 1;
-  OwnedKernel base_gaussian_;
-  OwnedKernel unit_gaussian_;
+  GaussianKernel base_gaussian_;
+  GaussianKernel unit_gaussian_;
   std::vector<LevelImages> levels_;
   std::vector<cpu::DerivativeKernel> derivatives_;
   std::vector<float> zero_row_;

@@ -34,77 +34,6 @@ HWY_INLINE void for_each_block(std::size_t n, const Body& body) {
   for (; x < n; ++x) body(d1, x);
 }
 
-// kTaps > 0 fixes the tap count at compile time: the weights and row pointers are copied into locals
-// first, so that the compiler can keep them in registers (it cannot prove that `out` does not alias
-// them) and unroll the tap loop. kTaps == 0 takes the count at run time.
-template <int kTaps>
-HWY_INLINE void WeightedSumRowsFixed(const float* const* rows, const float* weights, int count, float* out,
-                                     std::size_t n) {
-  constexpr int kLocal = kTaps > 0 ? kTaps : 1;
-  const int taps = kTaps > 0 ? kTaps : count;
-  float local_weights[kLocal];
-  const float* local_rows[kLocal];
-  if constexpr (kTaps > 0) {
-    for (int i = 0; i < kTaps; ++i) {
-      local_weights[i] = weights[i];
-      local_rows[i] = rows[i];
-    }
-    weights = local_weights;
-    rows = local_rows;
-  }
-  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-    auto sum = hn::Mul(hn::Set(d, weights[0]), hn::LoadU(d, rows[0] + x));
-    for (int i = 1; i < taps; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, rows[i] + x), sum);
-    hn::StoreU(sum, d, out + x);
-  });
-}
-
-template <int kTaps>
-HWY_INLINE void TapRowFixed(const float* padded, const int* offsets, const float* weights, int count, float* out,
-                            std::size_t n) {
-  constexpr int kLocal = kTaps > 0 ? kTaps : 1;
-  const int taps = kTaps > 0 ? kTaps : count;
-  float local_weights[kLocal];
-  int local_offsets[kLocal];
-  if constexpr (kTaps > 0) {
-    for (int i = 0; i < kTaps; ++i) {
-      local_weights[i] = weights[i];
-      local_offsets[i] = offsets[i];
-    }
-    weights = local_weights;
-    offsets = local_offsets;
-  }
-  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-    const float* at = padded + x;
-    auto sum = hn::Mul(hn::Set(d, weights[0]), hn::LoadU(d, at + offsets[0]));
-    for (int i = 1; i < taps; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::LoadU(d, at + offsets[i]), sum);
-    hn::StoreU(sum, d, out + x);
-  });
-}
-
-// The tap counts of the plan's kernels: derivative pairs, Scharr and AKAZE derivative triples, the
-// 5x5 and 9x9 Gaussians.
-#define KAZESLAM_DISPATCH_TAP_COUNT(function, count, ...) \
-  switch (count) {                                        \
-    case 2: return function<2>(__VA_ARGS__);              \
-    case 3: return function<3>(__VA_ARGS__);              \
-    case 5: return function<5>(__VA_ARGS__);              \
-    case 9: return function<9>(__VA_ARGS__);              \
-    default: return function<0>(__VA_ARGS__);             \
-  }
-
-HWY_INLINE void WeightedSumRows(const float* const* rows, const float* weights, int count, float* out,
-                                std::size_t n) {
-  KAZESLAM_DISPATCH_TAP_COUNT(WeightedSumRowsFixed, count, rows, weights, count, out, n)
-}
-
-HWY_INLINE void TapRow(const float* padded, const int* offsets, const float* weights, int count, float* out,
-                       std::size_t n) {
-  KAZESLAM_DISPATCH_TAP_COUNT(TapRowFixed, count, padded, offsets, weights, count, out, n)
-}
-
-#undef KAZESLAM_DISPATCH_TAP_COUNT
-
 // Extends a row in place by `pad` pixels on each side following the border rule.
 HWY_INLINE void ExtendRow(float* row, int n, int pad, stages::Border border) {
   for (int i = 1; i <= pad; ++i) {
@@ -113,22 +42,62 @@ HWY_INLINE void ExtendRow(float* row, int n, int pad, stages::Border border) {
   }
 }
 
-// One output row of a separable filter: the vertical taps combine source rows into the padded scratch
-// row, the horizontal taps run along it.
-HWY_INLINE void SeparableRow(const Plane& src, const SeparableKernel& k, int y, const Scratch& scratch, float* out) {
-  for (int j = 0; j < k.vertical.count; ++j) {
-    scratch.row_pointers[j] = src.row(stages::border_index(y + k.vertical.offsets[j], src.height, k.border));
-  }
-  const auto n = static_cast<std::size_t>(src.width);
-  float* mid = scratch.padded[0] + scratch.pad;
-  WeightedSumRows(scratch.row_pointers, k.vertical.weights, k.vertical.count, mid, n);
-  ExtendRow(mid, src.width, scratch.pad, k.border);
-  TapRow(mid, k.horizontal.offsets, k.horizontal.weights, k.horizontal.count, out, n);
+// The sum of a symmetric kernel's taps, load(i) giving the pixel at offset i: the pixels at -i and +i are
+// added before they are weighted, which moves half of the work from the multiply-add pipes to the adders.
+// kRadius > 0 fixes the radius at compile time, so that the tap loop unrolls.
+template <int kRadius, class D, class Load>
+HWY_INLINE hn::VFromD<D> SymmetricSum(D d, const float* weights, int radius, const Load& load) {
+  const int r = kRadius > 0 ? kRadius : radius;
+  auto sum = hn::Mul(hn::Set(d, weights[0]), load(0));
+  for (int i = 1; i <= r; ++i) sum = hn::MulAdd(hn::Set(d, weights[i]), hn::Add(load(-i), load(i)), sum);
+  return sum;
 }
 
-void FilterRows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
-                const Plane& dst) {
-  for (int y = y_begin; y < y_end; ++y) SeparableRow(src, kernel, y, scratch, dst.row(y));
+// One output row: the vertical taps combine the source rows (pointers to rows -radius .. radius) into
+// the padded scratch row `mid`, the horizontal taps run along it. The weights and row pointers are
+// copied into locals first, so that the compiler can keep them in registers (it cannot prove that the
+// rows written do not alias them).
+template <int kRadius>
+HWY_INLINE void SymmetricRow(const float* const* rows, SymmetricKernel kernel, float* mid, int pad,
+                             stages::Border border, float* out, std::size_t n) {
+  constexpr int kLocal = kRadius > 0 ? 2 * kRadius + 1 : 1;
+  float local_weights[kLocal];
+  const float* local_rows[kLocal];
+  const float* weights = kernel.weights;
+  const float* const* centre = rows + kernel.radius;
+  if constexpr (kRadius > 0) {
+    for (int i = 0; i <= kRadius; ++i) local_weights[i] = kernel.weights[i];
+    for (int i = 0; i < kLocal; ++i) local_rows[i] = rows[i];
+    weights = local_weights;
+    centre = local_rows + kRadius;
+  }
+  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    const auto load = [&](int i) KAZESLAM_LANE_BODY { return hn::LoadU(d, centre[i] + x); };
+    hn::StoreU(SymmetricSum<kRadius>(d, weights, kernel.radius, load), d, mid + x);
+  });
+  ExtendRow(mid, static_cast<int>(n), pad, border);
+  for_each_block(n, [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+    const auto load = [&](int i) KAZESLAM_LANE_BODY { return hn::LoadU(d, mid + x + i); };
+    hn::StoreU(SymmetricSum<kRadius>(d, weights, kernel.radius, load), d, out + x);
+  });
+}
+
+void FilterRows(const Plane& src, const SymmetricKernel& kernel, stages::Border border, int y_begin, int y_end,
+                const Scratch& scratch, const Plane& dst) {
+  const auto n = static_cast<std::size_t>(src.width);
+  float* mid = scratch.padded[0] + scratch.pad;
+  for (int y = y_begin; y < y_end; ++y) {
+    for (int j = -kernel.radius; j <= kernel.radius; ++j) {
+      scratch.row_pointers[j + kernel.radius] = src.row(stages::border_index(y + j, src.height, border));
+    }
+    float* out = dst.row(y);
+    // The radii of AKAZE's 5x5 Gaussian and of the 9x9 one of its default base scale.
+    switch (kernel.radius) {
+      case 2: SymmetricRow<2>(scratch.row_pointers, kernel, mid, scratch.pad, border, out, n); break;
+      case 4: SymmetricRow<4>(scratch.row_pointers, kernel, mid, scratch.pad, border, out, n); break;
+      default: SymmetricRow<0>(scratch.row_pointers, kernel, mid, scratch.pad, border, out, n); break;
+    }
+  }
 }
 
 // 1 / v from the hardware estimate and one Newton step: within a few ulp of the division, and several
@@ -234,7 +203,11 @@ void HistogramRows(const Plane& magnitude, int y_begin, int y_end, float max_mag
       const hn::RebindToSigned<decltype(d)> di;
       hn::StoreU(hn::ConvertTo(di, hn::Mul(hn::LoadU(d, row + x), hn::Set(d, to_bin))), di, bin_row + x);
     });
-    for (std::size_t x = 0; x < n - 2; ++x) ++histogram[bin_row[x]];
+    std::size_t x = 0;
+    for (; x + kHistogramCopies <= n - 2; x += kHistogramCopies) {
+      for (int copy = 0; copy < kHistogramCopies; ++copy) ++histogram[copy * bins + bin_row[x + copy]];
+    }
+    for (; x < n - 2; ++x) ++histogram[bin_row[x]];
   }
 }
 
@@ -422,14 +395,15 @@ std::size_t LocalMaximaRow(const float* up, const float* row, const float* down,
   for_each_block(end - begin, [&](auto d, std::size_t offset) KAZESLAM_LANE_BODY {
     const std::size_t x = begin + offset;
     const auto v = hn::LoadU(d, row + x);
+    // Strictly above all 8 neighbours is strictly above their maximum, which takes half the operations.
     // No early exit below the threshold: which vectors have a lane above it follows the image's texture,
     // so that branch was mispredicted about as often as taken, and cost more than the loads it saved.
-    auto is_max = hn::Gt(v, hn::Set(d, threshold));
-    for (const float* r : {up, row, down}) {
-      is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x - 1)));
-      is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, r + x + 1)));
+    auto neighbours = hn::Max(hn::LoadU(d, row + x - 1), hn::LoadU(d, row + x + 1));
+    for (const float* r : {up, down}) {
+      const auto three = hn::Max(hn::LoadU(d, r + x), hn::Max(hn::LoadU(d, r + x - 1), hn::LoadU(d, r + x + 1)));
+      neighbours = hn::Max(neighbours, three);
     }
-    is_max = hn::And(is_max, hn::And(hn::Gt(v, hn::LoadU(d, up + x)), hn::Gt(v, hn::LoadU(d, down + x))));
+    const auto is_max = hn::Gt(v, hn::Max(neighbours, hn::Set(d, threshold)));
     if (hn::AllFalse(d, is_max)) return;
     std::uint8_t bits[HWY_MAX_BYTES / sizeof(float) / 8 + 8];
     hn::StoreMaskBits(d, is_max, bits);
@@ -457,9 +431,9 @@ HWY_EXPORT(FedBand);
 HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(SimdTarget);
 
-void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
-                 const Plane& dst) {
-  HWY_DYNAMIC_DISPATCH(FilterRows)(src, kernel, y_begin, y_end, scratch, dst);
+void filter_rows(const Plane& src, const SymmetricKernel& kernel, stages::Border border, int y_begin, int y_end,
+                 const Scratch& scratch, const Plane& dst) {
+  HWY_DYNAMIC_DISPATCH(FilterRows)(src, kernel, border, y_begin, y_end, scratch, dst);
 }
 float magnitude_rows(const Plane& src, const DerivativeKernel& scharr, int y_begin, int y_end, const Scratch& scratch,
                      const Plane& magnitude) {

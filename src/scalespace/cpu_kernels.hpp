@@ -24,17 +24,10 @@ struct Plane {
   float* row(int y) const { return data + static_cast<std::ptrdiff_t>(y - origin) * stride; }
 };
 
-// A 1-D kernel as (offset, weight) taps.
-struct Taps {
-  const int* offsets = nullptr;
+// A symmetric 1-D kernel such as a Gaussian: weights[0] at the centre, weights[i] at offsets -i and +i.
+struct SymmetricKernel {
   const float* weights = nullptr;
-  int count = 0;
-};
-
-struct SeparableKernel {
-  Taps vertical;
-  Taps horizontal;
-  stages::Border border = stages::Border::Replicate;
+  int radius = 0;
 };
 
 // Per-thread work space: each of `padded` holds width + 2*pad floats, and `row_pointers` as many
@@ -45,9 +38,10 @@ struct Scratch {
   const float** row_pointers = nullptr;
 };
 
-// dst = separable correlation of src (both of the same size).
-void filter_rows(const Plane& src, const SeparableKernel& kernel, int y_begin, int y_end, const Scratch& scratch,
-                 const Plane& dst);
+// dst = src correlated with `kernel` down the columns and then along the rows (both of the same size).
+// `scratch` needs a pad of at least the radius and row pointers for 2 * radius + 1 rows.
+void filter_rows(const Plane& src, const SymmetricKernel& kernel, stages::Border border, int y_begin, int y_end,
+                 const Scratch& scratch, const Plane& dst);
 
 // AKAZE's scaled Scharr derivative along one axis: the difference taps (-1, 0, 1) along it and the
 // smoothing taps (edge, centre, edge) across it, `radius` pixels apart, Reflect101 at the border.
@@ -66,7 +60,10 @@ float magnitude_rows(const Plane& src, const DerivativeKernel& scharr, int y_beg
                      const Plane& magnitude);
 
 // Adds columns 1 .. width-2 of the rows to the histogram, bin = int(m * (bins-1) / max_magnitude) as
-// stages::magnitude_bin. bin_row: width scratch integers.
+// stages::magnitude_bin. `histogram` holds kHistogramCopies histograms of `bins` counts one after the
+// other, and column x counts into copy x % kHistogramCopies: neighbouring pixels fall into the same bin
+// so often that one copy made each increment wait for the previous one. bin_row: width scratch integers.
+inline constexpr int kHistogramCopies = 4;
 void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_magnitude, int bins, long* histogram,
                     std::int32_t* bin_row);
 
