@@ -141,7 +141,6 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<float> fed_conductances;
     std::vector<float> fed_conductivities;
     std::vector<int> fed_cursors;
-    std::vector<float> derivative_ring;
     std::vector<std::uint32_t> maxima;
     std::vector<std::int32_t> bins;
     std::vector<long> histogram;
@@ -171,7 +170,7 @@ class CpuBackend final : public ScaleSpaceBackend {
       const int s = g.derivative_radius;
       const std::vector<float> smooth = stages::derivative_smoothing_kernel(s);
       derivatives_[i] = {s, smooth.front(), smooth[s]};
-      max_taps_ = std::max(max_taps_, 2 * s + 1);
+      max_taps_ = std::max(max_taps_, 4 * s + 1);  // the second derivatives' taps
     }
     zero_row_.assign(static_cast<std::size_t>(plan.width), 0.0f);
     start_ = padded_image(start_storage_, plan.width, plan.height);
@@ -302,7 +301,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   }
 
   // Bands of the response of a level: enough to keep every thread busy twice over, of at least
-  // kPixelsPerTask pixels, since each recomputes the first derivatives of a radius of rows on each side.
+  // kPixelsPerTask pixels.
   static int response_bands(const LevelGeometry& g) {
     return std::clamp(g.width * g.height / kPixelsPerTask, 1, 2 * tbb::this_task_arena::max_concurrency());
   }
@@ -320,10 +319,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     tbb::parallel_for(0, bands, [&](int band) {
       const int begin = rows * band / bands;
       const int end = rows * (band + 1) / bands;
-      float* ring = cpu::aligned_floats(scratch_.local().derivative_ring,
-                                        static_cast<std::size_t>(2 * (2 * radius + 1)) *
-                                            cpu::aligned_row_stride(smoothed.cols));
-      cpu::hessian_rows(plane(smoothed), derivatives_[i], s * s * s * s, begin, end, local_scratch(), ring,
+      cpu::hessian_rows(plane(smoothed), derivatives_[i], s * s * s * s, begin, end, local_scratch(),
                         plane(response));
       // The band's inner rows have their 3x3 neighbourhoods in the band; its first and last rows wait for
       // the neighbouring bands.

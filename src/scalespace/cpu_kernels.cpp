@@ -229,55 +229,112 @@ void HalveRows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
   }
 }
 
+// +1 or -1: the slope of the Reflect101 map at coordinate u of a line of n pixels. Mirroring a filtered
+// line equals filtering the mirrored line for a symmetric kernel, and its negation for an antisymmetric
+// one, where the slope is -1.
+HWY_INLINE float MirrorSlope(int u, int n) {
+  if (n == 1) return 1.0f;
+  const int period = 2 * n - 2;
+  const int folded = (u % period + period) % period;
+  return folded < n ? 1.0f : -1.0f;
+}
+
+// Each second derivative is separable: Lxx = (difference twice across) x (smoothing twice down), Lyy its
+// transpose, Lxy = (smoothing then difference) along both. So the vertical taps of all three run in one
+// sweep over five source rows into padded rows, and the horizontal taps and the determinant in another,
+// instead of two passes through the first derivatives. AKAZE mirrors the first derivatives at the border
+// again; composed on the source mirrored once, that is the same wherever the first pass's kernel is
+// symmetric, and the first derivative's negation where it is the difference and the mirror's slope is
+// -1 (MirrorSlope): Lyy's vertical taps on the rows, and Lxx's and Lxy's horizontal taps on the columns,
+// within one radius of the border.
 void HessianRows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
-                 const Scratch& scratch, float* derivative_ring, const Plane& det) {
+                 const Scratch& scratch, const Plane& det) {
   const DerivativeKernel k = kernel;  // a local, kept in registers (see Smooth)
-  const int rows = smoothed.height;
+  const int r = k.radius;
   const int width = smoothed.width;
-  // Lx and Ly of the rows y - radius .. y + radius that row y's second derivatives read (mirrored rows
-  // lie in the same window) live in rings of 2 radius + 1 rows, filled just ahead of the rows that read
-  // them, so that they are still in L1.
-  const int ring_rows = 2 * k.radius + 1;
-  const std::ptrdiff_t stride = aligned_row_stride(width);
-  const auto lx = [&](int y) { return derivative_ring + (y % ring_rows) * stride; };
-  const auto ly = [&](int y) { return lx(y) + ring_rows * stride; };
-  int next_first_derivative = std::max(y_begin - k.radius, 0);
-  const auto first_derivatives_until = [&](int end) {
-    for (; next_first_derivative < end; ++next_first_derivative) {
-      float* lx_row = lx(next_first_derivative);
-      float* ly_row = ly(next_first_derivative);
-      DerivativesRow(smoothed, k, next_first_derivative, scratch,
-                     [&](auto d, std::size_t x, auto dx, auto dy) KAZESLAM_LANE_BODY {
-                       hn::StoreU(dx, d, lx_row + x);
-                       hn::StoreU(dy, d, ly_row + x);
-                     });
+  const int height = smoothed.height;
+  // The taps of the smoothing applied twice, 0, r and 2r pixels from the centre.
+  const float twice_centre = k.centre * k.centre + 2.0f * k.edge * k.edge;
+  const float twice_near = 2.0f * k.edge * k.centre;
+  const float twice_far = k.edge * k.edge;
+  const auto smooth_twice = [&](auto d, auto centre, auto near_pair, auto far_pair) KAZESLAM_LANE_BODY {
+    return hn::MulAdd(hn::Set(d, twice_far), far_pair,
+                      hn::MulAdd(hn::Set(d, twice_near), near_pair, hn::Mul(hn::Set(d, twice_centre), centre)));
+  };
+  // The difference applied twice, from the differences towards the far taps (2r away) and the centre,
+  // with the slopes of the mirror at the first differences' positions.
+  const auto difference_twice = [](auto d, auto far_after, auto centre, auto far_before, float slope_after,
+                                   float slope_before) KAZESLAM_LANE_BODY {
+    if (slope_after > 0.0f && slope_before > 0.0f) {
+      return hn::MulAdd(hn::Set(d, -2.0f), centre, hn::Add(far_after, far_before));
     }
+    return hn::Sub(hn::Mul(hn::Set(d, slope_after), hn::Sub(far_after, centre)),
+                   hn::Mul(hn::Set(d, slope_before), hn::Sub(centre, far_before)));
+  };
+  // Smoothing, then the difference (taps -e, -c, 0, c, e), with the same slopes.
+  const auto smooth_then_difference = [&](auto d, auto far_after, auto near_after, auto centre, auto near_before,
+                                          auto far_before, float slope_after,
+                                          float slope_before) KAZESLAM_LANE_BODY {
+    const auto near = hn::Mul(hn::Set(d, k.centre), hn::Sub(near_after, near_before));
+    if (slope_after > 0.0f && slope_before > 0.0f) {
+      return hn::MulAdd(hn::Set(d, k.edge), hn::Sub(far_after, far_before), near);
+    }
+    const auto after = hn::Mul(hn::Set(d, slope_after * k.edge), hn::Sub(far_after, centre));
+    const auto before = hn::Mul(hn::Set(d, slope_before * k.edge), hn::Sub(centre, far_before));
+    return hn::Add(hn::Add(after, before), near);
   };
 
-  // Lxx = Dx Lx, Lxy = Dy Lx, Lyy = Dy Ly: the vertical taps first (into padded rows), then the
-  // horizontal taps and the determinant in one sweep.
-  float* lx_smoothed = scratch.padded[0] + scratch.pad;
-  float* lx_differenced = scratch.padded[1] + scratch.pad;
-  float* ly_differenced = scratch.padded[2] + scratch.pad;
-  for (int y = y_begin; y < y_end; ++y) {
-    first_derivatives_until(std::min(y + k.radius + 1, rows));
-    const int before = MirroredRow(y - k.radius, rows);
-    const int after = MirroredRow(y + k.radius, rows);
-    // The first derivatives' scratch rows are free again: VerticalTaps overwrites them only now.
-    VerticalTaps(lx(before), lx(y), lx(after), k, width, lx_smoothed, lx_differenced);
-    const float* ly_before = ly(before);
-    const float* ly_after = ly(after);
-    for_each_block(static_cast<std::size_t>(width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      hn::StoreU(hn::Sub(hn::LoadU(d, ly_after + x), hn::LoadU(d, ly_before + x)), d, ly_differenced + x);
-    });
-    ExtendRow(ly_differenced, width, k.radius, stages::Border::Reflect101);
-    float* out = det.row(y);
-    for_each_block(static_cast<std::size_t>(width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
-      const auto xx = DifferenceAlong(d, k, lx_smoothed, x);
-      const auto xy = SmoothAlong(d, k, lx_differenced, x);
-      const auto yy = SmoothAlong(d, k, ly_differenced, x);
+  float* lxx_down = scratch.padded[0] + scratch.pad;
+  float* lyy_down = scratch.padded[1] + scratch.pad;
+  float* lxy_down = scratch.padded[2] + scratch.pad;
+  // Row y of the determinant from the padded rows, over columns [x_begin, x_begin + count) with the
+  // mirror's slopes of their first differences.
+  const auto determinant = [&](float* out, std::size_t x_begin, std::size_t count, float slope_after,
+                               float slope_before) KAZESLAM_LANE_BODY {
+    for_each_block(count, [&](auto d, std::size_t offset) KAZESLAM_LANE_BODY {
+      const auto x = static_cast<std::ptrdiff_t>(x_begin + offset);
+      const auto at = [&](const float* row, int shift) KAZESLAM_LANE_BODY { return hn::LoadU(d, row + x + shift); };
+      const auto xx = difference_twice(d, at(lxx_down, 2 * r), at(lxx_down, 0), at(lxx_down, -2 * r), slope_after,
+                                       slope_before);
+      const auto yy = smooth_twice(d, at(lyy_down, 0), hn::Add(at(lyy_down, -r), at(lyy_down, r)),
+                                   hn::Add(at(lyy_down, -2 * r), at(lyy_down, 2 * r)));
+      const auto xy = smooth_then_difference(d, at(lxy_down, 2 * r), at(lxy_down, r), at(lxy_down, 0),
+                                             at(lxy_down, -r), at(lxy_down, -2 * r), slope_after, slope_before);
       hn::StoreU(hn::Mul(hn::Sub(hn::Mul(xx, yy), hn::Mul(xy, xy)), hn::Set(d, scale)), d, out + x);
     });
+  };
+
+  for (int y = y_begin; y < y_end; ++y) {
+    const float* far_up = smoothed.row(MirroredRow(y - 2 * r, height));
+    const float* near_up = smoothed.row(MirroredRow(y - r, height));
+    const float* centre = smoothed.row(y);
+    const float* near_down = smoothed.row(MirroredRow(y + r, height));
+    const float* far_down = smoothed.row(MirroredRow(y + 2 * r, height));
+    const float slope_down = MirrorSlope(y + r, height);
+    const float slope_up = MirrorSlope(y - r, height);
+    for_each_block(static_cast<std::size_t>(width), [&](auto d, std::size_t x) KAZESLAM_LANE_BODY {
+      const auto c = hn::LoadU(d, centre + x);
+      const auto fu = hn::LoadU(d, far_up + x);
+      const auto nu = hn::LoadU(d, near_up + x);
+      const auto nd = hn::LoadU(d, near_down + x);
+      const auto fd = hn::LoadU(d, far_down + x);
+      hn::StoreU(smooth_twice(d, c, hn::Add(nu, nd), hn::Add(fu, fd)), d, lxx_down + x);
+      hn::StoreU(difference_twice(d, fd, c, fu, slope_down, slope_up), d, lyy_down + x);
+      // Lxy's vertical taps smooth first: symmetric, so no slopes.
+      hn::StoreU(smooth_then_difference(d, fd, nd, c, nu, fu, 1.0f, 1.0f), d, lxy_down + x);
+    });
+    for (float* row : {lxx_down, lyy_down, lxy_down}) ExtendRow(row, width, 2 * r, stages::Border::Reflect101);
+    // The columns within one radius of the border one at a time with their slopes, the others as vectors.
+    float* out = det.row(y);
+    const int inner_begin = std::min(r, width);
+    const int inner_end = std::max(width - r, inner_begin);
+    const auto edge_column = [&](int x) {
+      determinant(out, static_cast<std::size_t>(x), 1, MirrorSlope(x + r, width), MirrorSlope(x - r, width));
+    };
+    for (int x = 0; x < inner_begin; ++x) edge_column(x);
+    for (int x = inner_end; x < width; ++x) edge_column(x);
+    determinant(out, static_cast<std::size_t>(inner_begin), static_cast<std::size_t>(inner_end - inner_begin), 1.0f,
+                1.0f);
   }
 }
 
@@ -447,8 +504,8 @@ void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst) {
   HWY_DYNAMIC_DISPATCH(HalveRows)(src, y_begin, y_end, dst);
 }
 void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
-                  const Scratch& scratch, float* derivative_ring, const Plane& det) {
-  HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, kernel, scale, y_begin, y_end, scratch, derivative_ring, det);
+                  const Scratch& scratch, const Plane& det) {
+  HWY_DYNAMIC_DISPATCH(HessianRows)(smoothed, kernel, scale, y_begin, y_end, scratch, det);
 }
 void fed_band(const Plane& start, const Conductivities& conductivities, const float* taus, int steps, int y_begin,
               int y_end, const FedScratch& scratch, const Plane& result) {

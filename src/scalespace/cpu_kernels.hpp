@@ -72,10 +72,10 @@ void histogram_rows(const Plane& magnitude, int y_begin, int y_end, float max_ma
 void halve_rows(const Plane& src, int y_begin, int y_end, const Plane& dst);
 
 // det = (Dx(Lx) Dy(Ly) - Dy(Lx)^2) * scale with Lx = Dx(smoothed), Ly = Dy(smoothed), for rows
-// [y_begin, y_end). derivative_ring (64-byte aligned): 2 * (2 * radius + 1) * aligned_row_stride(width)
-// floats for the first derivatives. Uses the three padded scratch rows, which must have a pad of at least the radius.
+// [y_begin, y_end), each second derivative as one separable kernel of radius 2 * radius on the image
+// mirrored (Reflect101) once. Uses the three padded scratch rows, which need a pad of 2 * radius.
 void hessian_rows(const Plane& smoothed, const DerivativeKernel& kernel, float scale, int y_begin, int y_end,
-                  const Scratch& scratch, float* derivative_ring, const Plane& det);
+                  const Scratch& scratch, const Plane& det);
 
 // The FED reads each row one pixel beyond both ends. Its buffers start every row on a 64-byte boundary
 // (a vector load that straddles two cache lines costs two): row y at origin + y * stride, with origin
