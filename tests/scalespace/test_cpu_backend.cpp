@@ -1,5 +1,6 @@
 // The cpu backend's independence of the thread count, its keeping to a single thread, its agreement with
-// the reference on every compiled instruction set, and its independence of repetition and of size changes
+// the reference on every compiled instruction set and on levels narrower than its kernels, and its
+// independence of repetition and of size changes
 // (its agreement with the reference on the test images is in test_backend_agreement.cpp).
 #include <gtest/gtest.h>
 
@@ -59,6 +60,22 @@ TEST(CpuBackend, EveryCompiledInstructionSetAgreesWithTheReference) {
     test::expect_keypoints_agree(cpu.detect(image), expected);
     test::expect_levels_agree(cpu, reference);
   });
+}
+
+// The levels of a tiny image are narrower than their second-derivative kernels (a 9x7 image, whose last
+// level's kernels are 17 pixels wide), so the border rules mirror more than once there: the composed
+// kernels must still give AKAZE's response, which mirrors each first derivative on its own.
+TEST(CpuBackend, LevelsNarrowerThanTheirKernelsAgreeWithTheReference) {
+  const cv::Mat image = test::textured_image(9, 7);
+  DetectorOptions options;
+  options.border_margin = 0.0f;
+  Detector cpu(options, BackendKind::Cpu, 2);
+  Detector reference(options, BackendKind::Reference, 1);
+  cpu.detect(image);
+  reference.detect(image);
+  const LevelGeometry& deepest = cpu.plan()->levels.back();
+  ASSERT_LT(std::min(deepest.width, deepest.height), 2 * deepest.derivative_radius);
+  test::expect_levels_agree(cpu, reference);
 }
 
 TEST(CpuBackend, RepeatedAndResizedDetectionsAreIdentical) {
