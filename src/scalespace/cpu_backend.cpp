@@ -275,10 +275,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     const int rows = start.rows;
     const int steps = static_cast<int>(taus.size());
     if (steps == 0) return start.copyTo(result);
-    // A band recomputes up to steps - 1 rows of each neighbour's (a triangle over the steps): bands at
-    // least 4 steps tall keep that redundant work under 1/4, which splitting more than repays.
-    const int max_bands = std::max(1, rows / (4 * steps));
-    const int bands = std::min(max_bands, 2 * tbb::this_task_arena::max_concurrency());
+    const int bands = fed_bands(rows, steps, tbb::this_task_arena::max_concurrency());
     const auto stride = static_cast<std::size_t>(cpu::aligned_row_stride(start.cols));
     tbb::parallel_for(0, bands, [&](int band) {
       ScratchStorage& storage = scratch_.local();
@@ -290,6 +287,24 @@ class CpuBackend final : public ScaleSpaceBackend {
       cpu::fed_band(plane(start), conductivities, taus.data(), steps, rows * band / bands, rows * (band + 1) / bands,
                     scratch, plane(result));
     });
+  }
+
+  // How many bands the FED of an image `rows` tall splits into on `threads` threads. Next to each
+  // neighbour, a band recomputes a triangle of its rows, (steps - 1) / 2 rows' worth over the steps, so
+  // its time is about (rows / bands + (steps - 1) / 2 per neighbour) times the rounds the threads need.
+  // The fewest bands with the least time: on 2 threads the deep octaves' levels, 60 rows and 17 to 29
+  // steps, run in 2 bands 1.4 to 1.6 times faster than in one, though 40% of the rows are computed twice.
+  static int fed_bands(int rows, int steps, int threads) {
+    const auto time = [&](int bands) {
+      const int rounds = (bands + threads - 1) / threads;
+      const int neighbours = std::min(bands - 1, 2);
+      return rounds * (static_cast<double>(rows) / bands + neighbours * (steps - 1) / 2.0);
+    };
+    int best = 1;
+    for (int bands : {threads, 2 * threads}) {
+      if (bands <= rows && time(bands) < time(best)) best = bands;
+    }
+    return best;
   }
 
   // An image whose rows have the FED's pads and alignment (cpu::aligned_row_stride), zero-filled.
