@@ -38,28 +38,48 @@ std::optional<Pixel> first_kept_neighbour(const OccupancyMask& kept, int x, int 
 
 }  // namespace
 
-Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const std::vector<std::vector<Candidate>>& candidates) {
+std::size_t KeypointSelector::early_levels(const ScaleSpacePlan& plan) {
+  const int last_octave = plan.levels.empty() ? 0 : plan.levels.back().octave;
+  std::size_t first_of_last_octave = 0;
+  while (first_of_last_octave < plan.level_count() && plan.levels[first_of_last_octave].octave < last_octave) {
+    ++first_of_last_octave;
+  }
+  return first_of_last_octave;
+}
+
+void KeypointSelector::prepare(const ScaleSpacePlan& plan) {
   const std::size_t n = plan.level_count();
   kept_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const LevelGeometry& g = plan.levels[i];
     if (kept_[i].height() != g.height || kept_[i].width() != g.width) kept_[i] = OccupancyMask(g.width, g.height);
   }
-  // A kept pixel is a candidate: its response comes from the candidates of its row, a few entries in
-  // cache, rather than from the level's response image, a cache miss far from the last one (4000 of them
-  // a frame at 640x480).
   row_first_.resize(n);
-  const auto response = [&](std::size_t level, Pixel p) {
-    const std::vector<Candidate>& row_candidates = candidates[level];
-    for (int k = row_first_[level][p.y]; k < row_first_[level][p.y + 1]; ++k) {
-      if (row_candidates[k].x == p.x) return row_candidates[k].response;
-    }
-    throw std::logic_error("a kept pixel that is not a candidate: the candidates are not in raster order");
+  was_kept_.resize(n);
+  per_level_.resize(n);
+}
+
+// A kept pixel is a candidate: its response comes from the candidates of its row, a few entries in cache,
+// rather than from the level's response image, a cache miss far from the last one (4000 of them a frame
+// at 640x480).
+float KeypointSelector::kept_response(const Candidates& candidates, std::size_t level, int x, int y) const {
+  const std::vector<Candidate>& row_candidates = candidates[level];
+  for (int k = row_first_[level][y]; k < row_first_[level][y + 1]; ++k) {
+    if (row_candidates[k].x == x) return row_candidates[k].response;
+  }
+  throw std::logic_error("a kept pixel that is not a candidate: the candidates are not in raster order");
+}
+
+void KeypointSelector::select_levels(const ScaleSpacePlan& plan, const Candidates& candidates, std::size_t begin,
+                                     std::size_t end) {
+  const auto levels = [](std::size_t from, std::size_t to, const auto& f) {
+    if (from < to) tbb::parallel_for(from, to, f);
   };
+  const auto clamped = [](std::size_t level, std::size_t back) { return level > back ? level - back : 0; };
 
   // Same level: a candidate replaces the first kept neighbour it beats, and is dropped otherwise.
   // Levels are independent here.
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+  levels(begin, end, [&](std::size_t i) {
     std::vector<int>& first = row_first_[i];
     first.assign(static_cast<std::size_t>(plan.levels[i].height) + 1, 0);
     for (const Candidate& c : candidates[i]) ++first[c.y + 1];
@@ -67,7 +87,7 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const std::vector
     const int r = plan.levels[i].derivative_radius;
     for (const Candidate& c : candidates[i]) {
       if (const auto rival = first_kept_neighbour(kept_[i], c.x, c.y, r)) {
-        if (!(c.response > response(i, *rival))) continue;
+        if (!(c.response > kept_response(candidates, i, rival->x, rival->y))) continue;
         kept_[i].clear(rival->x, rival->y);
       }
       kept_[i].set(c.x, c.y);
@@ -80,9 +100,8 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const std::vector
   // before any other pass changes it, and changes only its neighbour's mask, which no other pass of the
   // same sweep reads. So with each level's kept candidates noted before a sweep, its passes run in
   // parallel and give the sequential result.
-  was_kept_.resize(n);
-  const auto note_kept = [&] {
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+  const auto note_kept = [&](std::size_t from, std::size_t to) {
+    levels(from, to, [&](std::size_t i) {
       was_kept_[i].resize(candidates[i].size());
       for (std::size_t k = 0; k < candidates[i].size(); ++k) was_kept_[i][k] = is_kept(i, candidates[i][k]);
     });
@@ -100,18 +119,22 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const std::vector
       const int x = down ? c.x * ratio : c.x / ratio;
       const int y = down ? c.y * ratio : c.y / ratio;
       if (const auto rival = first_kept_neighbour(kept_[to], x, y, r)) {
-        if (c.response > response(to, *rival)) kept_[to].clear(rival->x, rival->y);
+        if (c.response > kept_response(candidates, to, rival->x, rival->y)) kept_[to].clear(rival->x, rival->y);
       }
     }
   };
-  note_kept();
-  tbb::parallel_for(std::size_t{1}, n, [&](std::size_t i) { thin(i, i - 1); });
-  note_kept();
-  tbb::parallel_for(std::size_t{0}, n - 1, [&](std::size_t i) { thin(i, i + 1); });
+  // With the levels before `begin` taken as far as they could be without these: level i's downward pass
+  // needs levels i-1 and i, its upward pass the downward passes of levels i+1 and i+2, and its keypoints
+  // the passes of both of its neighbours.
+  const std::size_t n = plan.level_count();
+  const std::size_t up_end = end == n ? n : clamped(end, 1);
+  note_kept(begin, end);
+  levels(std::max<std::size_t>(begin, 1), end, [&](std::size_t i) { thin(i, i - 1); });
+  note_kept(clamped(begin, 1), up_end);
+  levels(clamped(begin, 2), end == n ? n - 1 : clamped(end, 2), [&](std::size_t i) { thin(i, i + 1); });
 
-  // Sub-pixel refinement, level by level in parallel, concatenated in level order.
-  per_level_.resize(n);
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+  // Sub-pixel refinement, level by level in parallel.
+  levels(clamped(begin, 1), up_end, [&](std::size_t i) {
     Keypoints& keypoints = per_level_[i];
     keypoints.clear();
     const LevelGeometry& g = plan.levels[i];
@@ -133,6 +156,18 @@ Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const std::vector
     }
     for (const Candidate& c : candidates[i]) kept_[i].clear(c.x, c.y);
   });
+}
+
+void KeypointSelector::select_early(const ScaleSpacePlan& plan, const Candidates& candidates) {
+  prepare(plan);
+  early_done_ = early_levels(plan);
+  select_levels(plan, candidates, 0, early_done_);
+}
+
+Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const Candidates& candidates) {
+  prepare(plan);
+  select_levels(plan, candidates, early_done_, plan.level_count());
+  early_done_ = 0;
   Keypoints keypoints;
   for (const Keypoints& level : per_level_) keypoints.insert(keypoints.end(), level.begin(), level.end());
   return keypoints;

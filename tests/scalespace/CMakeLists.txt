@@ -9,4 +9,5 @@ kazeslam_add_test_binary(scalespace_tests
     test_backend_agreement.cpp
     test_bad_input.cpp
     test_opencv_parity.cpp
+    test_selection.cpp
   LIBRARIES kazeslam::scalespace OpenCL::OpenCL opencv_imgcodecs opencv_imgproc hwy::hwy)

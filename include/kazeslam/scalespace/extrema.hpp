@@ -53,14 +53,28 @@ class OccupancyMask {
 // whatever the thread count.
 class KeypointSelector {
  public:
-  // candidates[i]: level i's candidates in raster order.
-  Keypoints select(const ScaleSpacePlan& plan, const std::vector<std::vector<Candidate>>& candidates);
+  using Candidates = std::vector<std::vector<Candidate>>;
+
+  // The finer levels, those before the last octave, whose selection can start before the last octave
+  // is computed: select_early() takes them as far as they go without it.
+  static std::size_t early_levels(const ScaleSpacePlan& plan);
+  // candidates[i] for i < early_levels(plan): level i's candidates in raster order (the others are not
+  // read). Optional; select() does what it has not done.
+  void select_early(const ScaleSpacePlan& plan, const Candidates& candidates);
+  // candidates[i]: level i's candidates in raster order, the same as select_early's for its levels.
+  Keypoints select(const ScaleSpacePlan& plan, const Candidates& candidates);
 
  private:
+  void prepare(const ScaleSpacePlan& plan);
+  // Selects in levels [begin, end), levels before `begin` having been taken as far as they could be.
+  void select_levels(const ScaleSpacePlan& plan, const Candidates& candidates, std::size_t begin, std::size_t end);
+  float kept_response(const Candidates& candidates, std::size_t level, int x, int y) const;
+
   std::vector<OccupancyMask> kept_;
   std::vector<std::vector<std::uint8_t>> was_kept_;  // per level, per candidate
   std::vector<std::vector<int>> row_first_;          // per level: index of each row's first candidate
   std::vector<Keypoints> per_level_;
+  std::size_t early_done_ = 0;  // levels select_early() took this frame
 };
 
 // Keeps the `count` strongest keypoints (by response, ties in detection order), in detection order.
