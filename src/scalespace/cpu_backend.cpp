@@ -3,6 +3,7 @@
 // same instructions whatever the banding, so the output does not depend on the thread count.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -69,7 +70,9 @@ class CpuBackend final : public ScaleSpaceBackend {
  public:
   BackendKind kind() const override { return BackendKind::Cpu; }
 
-  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) override {
+  using ScaleSpaceBackend::compute;
+  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+               const EarlyCandidates& early) override {
     prepare(plan);
     const DetectorOptions& o = plan.options;
     // Each level's response needs only its smoothed image. On a level large enough to keep every thread
@@ -78,10 +81,17 @@ class CpuBackend final : public ScaleSpaceBackend {
     // response is a task that runs beside the chain, its only parallelism. (Spawned, not enqueued: TBB
     // gives an enqueued task a thread of its own even in a one-thread arena.) The hessian stage time is
     // the sum of the levels' response times, which overlap the other stages.
+    // The last of the early levels' responses to finish hands their candidates on, in a task of its own
+    // so that the chain goes on meanwhile.
     tbb::task_group responses;
     std::fill(response_ms_.begin(), response_ms_.end(), 0.0);
+    const std::size_t early_levels = early.ready ? std::min(early.levels, plan.level_count()) : 0;
+    std::atomic<std::size_t> early_pending{early_levels};
     const auto start_response = [&](std::size_t i) {
-      const auto run = [this, &plan, i] { response_ms_[i] = timed([&] { hessian(plan, i); }); };
+      const auto run = [&, i] {
+        response_ms_[i] = timed([&] { hessian(plan, i); });
+        if (i < early_levels && early_pending.fetch_sub(1) == 1) responses.run([&] { early.ready(candidates_); });
+      };
       const LevelGeometry& g = plan.levels[i];
       if (response_bands(g) >= 2 * tbb::this_task_arena::max_concurrency()) return run();
       responses.run(run);

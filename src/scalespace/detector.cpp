@@ -100,8 +100,22 @@ Keypoints Detector::detect(const cv::Mat& image, const cv::Mat& mask) {
   times_ = {};
   Keypoints keypoints;
   arena_->execute([&] {
-    backend_->compute(*plan_, input_, times_);
-    backend_->find_candidates(*plan_, candidates_, times_);
+    // The selection of the finer levels overlaps the computation of the last octave where the backend
+    // allows; select() does the rest, or all of it.
+    double early_ms = 0.0;
+    const EarlyCandidates early{KeypointSelector::early_levels(*plan_), [&](const auto& per_level) {
+                                  Stopwatch clock;
+                                  selector_.select_early(*plan_, per_level);
+                                  early_ms = clock.lap_ms();
+                                }};
+    try {
+      backend_->compute(*plan_, input_, times_, early);
+      backend_->find_candidates(*plan_, candidates_, times_);
+    } catch (...) {
+      selector_.abandon();
+      throw;
+    }
+    times_.selection += early_ms;
     Stopwatch clock;
     keypoints = selector_.select(*plan_, candidates_);
     if (!mask.empty()) {

@@ -166,11 +166,21 @@ void KeypointSelector::select_early(const ScaleSpacePlan& plan, const Candidates
 
 Keypoints KeypointSelector::select(const ScaleSpacePlan& plan, const Candidates& candidates) {
   prepare(plan);
-  select_levels(plan, candidates, early_done_, plan.level_count());
+  try {
+    select_levels(plan, candidates, early_done_, plan.level_count());
+  } catch (...) {
+    abandon();
+    throw;
+  }
   early_done_ = 0;
   Keypoints keypoints;
   for (const Keypoints& level : per_level_) keypoints.insert(keypoints.end(), level.begin(), level.end());
   return keypoints;
+}
+
+void KeypointSelector::abandon() {
+  for (OccupancyMask& mask : kept_) mask = OccupancyMask(mask.width(), mask.height());
+  early_done_ = 0;
 }
 
 void keep_strongest(Keypoints& keypoints, std::size_t count) {

@@ -153,7 +153,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
   BackendKind kind() const override { return BackendKind::OpenCL; }
   std::string description() const override { return "opencl on " + device_->device().describe(); }
 
-  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) override {
+  using ScaleSpaceBackend::compute;
+  // Finds the candidates only after all levels: never calls early.ready.
+  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+               const EarlyCandidates& /*early*/) override {
     unmap_all();
     prepare(plan);
     events_.clear();

@@ -12,7 +12,10 @@ class ReferenceBackend final : public ScaleSpaceBackend {
  public:
   BackendKind kind() const override { return BackendKind::Reference; }
 
-  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) override {
+  using ScaleSpaceBackend::compute;
+  // Finds the candidates only after all levels: never calls early.ready.
+  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+               const EarlyCandidates& /*early*/) override {
     const DetectorOptions& o = plan.options;
     levels_.resize(plan.level_count());
     Stopwatch clock;

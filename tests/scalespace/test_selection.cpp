@@ -156,6 +156,24 @@ TEST(KeypointSelection, OneSelectorOverFramesWithAndWithoutTheEarlyPart) {
   }
 }
 
+// A frame whose computation failed after the early part (Detector::detect abandons it) leaves no kept
+// candidates behind for the next one. The failed frame's low threshold and zero border keep candidates
+// everywhere, where the next frame's would meet them.
+TEST(KeypointSelection, AnAbandonedFrameLeavesNoTrace) {
+  DetectorOptions options;
+  options.border_margin = 0.0f;
+  DetectorOptions dense = options;
+  dense.threshold = 1e-6f;
+  const Frame failed = candidates_of(test::textured_image(640, 480, 1), dense);
+  const Frame next = candidates_of(test::textured_image(640, 480, 2), options);
+  KeypointSelector fresh;
+  const Keypoints expected = fresh.select(next.plan, next.candidates);
+  KeypointSelector reused;
+  reused.select_early(failed.plan, failed.candidates);
+  reused.abandon();
+  EXPECT_TRUE(test::identical(reused.select(next.plan, next.candidates), expected));
+}
+
 TEST(KeypointSelection, OneOctaveHasNoEarlyLevels) {
   DetectorOptions options;
   options.octaves = 1;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -70,6 +71,15 @@ struct OpenClOptions {
   bool cache_programs = true;
 };
 
+// What a caller can do with the candidates of the finer levels while the coarser ones are computed: a
+// backend that finds candidates as it goes calls ready(per_level) once, from any thread, as soon as
+// per_level[i] is final for every i < levels, and compute() returns only after ready() has. A backend
+// that finds them only at the end never calls it.
+struct EarlyCandidates {
+  std::size_t levels = 0;
+  std::function<void(const std::vector<std::vector<Candidate>>& per_level)> ready;
+};
+
 class ScaleSpaceBackend {
  public:
   virtual ~ScaleSpaceBackend() = default;
@@ -77,7 +87,11 @@ class ScaleSpaceBackend {
 
   // Builds every level of `plan` from `image` (plan.width x plan.height, values in [0, 1]).
   // Buffers are allocated on the first call for a plan geometry and reused afterwards.
-  virtual void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) = 0;
+  virtual void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+                       const EarlyCandidates& early) = 0;
+  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) {
+    compute(plan, image, times, EarlyCandidates{});
+  }
 
   // The maxima of each level's response inside its border, in raster order.
   virtual void find_candidates(const ScaleSpacePlan& plan, std::vector<std::vector<Candidate>>& per_level,

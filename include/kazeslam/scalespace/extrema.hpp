@@ -63,6 +63,9 @@ class KeypointSelector {
   void select_early(const ScaleSpacePlan& plan, const Candidates& candidates);
   // candidates[i]: level i's candidates in raster order, the same as select_early's for its levels.
   Keypoints select(const ScaleSpacePlan& plan, const Candidates& candidates);
+  // Forgets a frame left unfinished (select_early() without select(), or an exception in select()), whose
+  // kept candidates would otherwise stay in the masks.
+  void abandon();
 
  private:
   void prepare(const ScaleSpacePlan& plan);
