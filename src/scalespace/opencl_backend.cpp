@@ -1,9 +1,9 @@
 // The opencl backend: the plan executed by the kernels of kernels/*.cl on one OpenCL device, through one
 // in-order queue per backend. Every stage runs on the device with no host round trip in between: the
-// input goes up once, and after the last level one synchronisation brings back the contrast factor, the
-// candidate counts and the responses (the keypoint selection reads them around each candidate), then a
-// second one the candidates of each level (only they; the host sorts them into raster order). The
-// evolved and smoothed images stay on the device until level(i) asks for them.
+// input goes up once, and after the last level one synchronisation brings back the contrast factor and
+// the candidate counts, then a second one the candidates of each level with their responses and
+// sub-pixel offsets (only they; the host sorts them into raster order). The level images stay on the
+// device until level(i) asks for them.
 //
 // Images reach the host by mapping their buffers, not by copying them: on a device that shares the
 // host's memory (PoCL, integrated GPUs) a map is free, elsewhere it is the transfer a read would be.
@@ -198,7 +198,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
   }
 
   // The first call after a computation brings every level's images to the host in one synchronisation
-  // (whoever asks for one level, the keypoint selection today, asks for all of them).
+  // (whoever asks for one level, a test or an inspection, asks for all of them).
   const LevelImages& level(std::size_t index) const override {
     const LevelImages& images = levels_.at(index);
     if (!images_on_host_.load(std::memory_order_acquire)) {
@@ -208,6 +208,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           const DeviceLevel& d = device_levels_[i];
           levels_[i].smoothed = map_image(d.smoothed, d.layout, CL_FALSE, nullptr);
           levels_[i].evolved = i == 0 ? levels_[i].smoothed : map_image(d.evolved, d.layout, CL_FALSE, nullptr);
+          levels_[i].response = map_image(d.response, d.layout, CL_FALSE, nullptr);
         }
         check(clFinish(queue_.get()), "clFinish");
         images_on_host_.store(true, std::memory_order_release);
@@ -216,7 +217,6 @@ class OpenClBackend final : public ScaleSpaceBackend {
     return images;
   }
 
-  const cv::Mat1f& response(std::size_t index) const override { return levels_.at(index).response; }
   float contrast_factor() const override { return contrast_; }
 
  private:
@@ -465,10 +465,6 @@ class OpenClBackend final : public ScaleSpaceBackend {
                               counts_.data(), 0, nullptr, &read),
           "clEnqueueReadBuffer(candidate counters)");
     events_.push_back({&StageTimes::candidates, opencl::Event(read)});
-    for (std::size_t i = 0; i < plan.level_count(); ++i) {
-      levels_[i].response = map_image(device_levels_[i].response, device_levels_[i].layout, CL_FALSE, &read);
-      events_.push_back({&StageTimes::candidates, opencl::Event(read)});
-    }
   }
 
   void upload(const cv::Mat1f& image, const ImageLayout& layout) {
@@ -694,7 +690,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
   std::vector<DeviceLevel> device_levels_;
   std::vector<TimedEvent> events_;
 
-  // Host views: responses and counts after each compute(), the other images when level() asks.
+  // Host views of the level images, mapped when level() asks.
   mutable std::vector<LevelImages> levels_;
   std::vector<cl_uint> counts_;
   float contrast_ = 0.0f;

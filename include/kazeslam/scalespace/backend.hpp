@@ -98,11 +98,12 @@ class ScaleSpaceBackend {
                                StageTimes& times) const = 0;
 
   // The images of a level; they hold the last computation until the next compute() (the opencl
-  // backend's are views of its mapped device buffers, released by the next compute()).
+  // backend's are views of its mapped device buffers, released by the next compute()). A backend may
+  // let the larger levels take turns in a few buffers, so that its working set stays in the cache; then
+  // only the last level of each octave keeps its images, unless keep_levels(true) asked for all.
   virtual const LevelImages& level(std::size_t index) const = 0;
-  // The response of a level: the only image keypoint selection reads. A backend that keeps its images on
-  // a device has it on the host after compute() and fetches the others only when level() asks.
-  virtual const cv::Mat1f& response(std::size_t index) const { return level(index).response; }
+  // Every level keeps its images (for inspection and tests; the results are the same either way).
+  virtual void keep_levels(bool /*keep*/) {}
   virtual float contrast_factor() const = 0;
   // What runs the computation, for reports: "cpu", "opencl on DEVICE (PLATFORM, GPU)", ...
   virtual std::string description() const { return std::string(to_string(kind())); }

@@ -36,6 +36,8 @@ class Detector {
   // The plan and backend state of the last detect() call (no plan before the first).
   const ScaleSpacePlan* plan() const { return plan_ ? &*plan_ : nullptr; }
   const ScaleSpaceBackend& backend() const { return *backend_; }
+  // Every level keeps its images for backend().level() (ScaleSpaceBackend::keep_levels).
+  void keep_levels(bool keep) { backend_->keep_levels(keep); }
   // The backend that runs: never Auto, which resolves to OpenCL or Cpu.
   BackendKind backend_kind() const { return backend_->kind(); }
   // What runs and, for auto, why: "cpu", "opencl on DEVICE (PLATFORM, GPU)",
