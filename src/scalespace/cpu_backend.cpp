@@ -92,8 +92,7 @@ class CpuBackend final : public ScaleSpaceBackend {
         response_ms_[i] = timed([&] { hessian(plan, i); });
         if (i < early_levels && early_pending.fetch_sub(1) == 1) responses.run([&] { early.ready(candidates_); });
       };
-      const LevelGeometry& g = plan.levels[i];
-      if (response_bands(g) >= 2 * tbb::this_task_arena::max_concurrency()) return run();
+      if (response_in_chain_[i]) return run();
       responses.run(run);
     };
     try {
@@ -139,6 +138,10 @@ class CpuBackend final : public ScaleSpaceBackend {
   }
 
   const LevelImages& level(std::size_t index) const override { return levels_.at(index); }
+  void keep_levels(bool keep) override {
+    if (keep != keep_levels_) prepared_.reset();
+    keep_levels_ = keep;
+  }
   float contrast_factor() const override { return contrast_; }
 
  private:
@@ -156,10 +159,13 @@ class CpuBackend final : public ScaleSpaceBackend {
     std::vector<long> histogram;
   };
 
-  // Allocates the buffers and kernels of a plan geometry; a no-op while the geometry stays the same.
+  // Allocates the buffers and kernels of a plan geometry; a no-op while the geometry, the thread count
+  // and keep_levels stay the same.
   void prepare(const ScaleSpacePlan& plan) {
-    if (prepared_ && same_geometry(*prepared_, plan)) return;
+    const int threads = tbb::this_task_arena::max_concurrency();
+    if (prepared_ && same_geometry(*prepared_, plan) && prepared_threads_ == threads) return;
     prepared_ = plan;
+    prepared_threads_ = threads;
     width_ = plan.width;
 
     base_gaussian_ = GaussianKernel(plan.base_kernel_size, plan.options.sigma0);
@@ -168,15 +174,38 @@ class CpuBackend final : public ScaleSpaceBackend {
     max_taps_ = 2 * std::max(base_gaussian_.radius(), unit_gaussian_.radius()) + 1;
     levels_.assign(plan.level_count(), {});
     evolved_storage_.assign(plan.level_count(), {});
+    response_in_chain_.assign(plan.level_count(), false);
+    shared_.assign(static_cast<std::size_t>(plan.levels.back().octave) + 1, {});
     candidates_.assign(plan.level_count(), {});
     band_candidates_.assign(plan.level_count(), {});
     response_ms_.assign(plan.level_count(), 0.0);
     derivatives_.assign(plan.level_count(), {});
+    // A level whose response runs in the chain is done with its smoothed image and its response before
+    // the next level starts, and with its evolved image once the next level's diffusion is: such levels
+    // take turns in their octave's buffers, so that the working set (16 levels of three 1.2 MB images
+    // at 640x480 otherwise) stays in the cache. A level whose response runs beside the chain keeps its own.
+    std::size_t octave_begin = 0;
     for (std::size_t i = 0; i < plan.level_count(); ++i) {
       const LevelGeometry& g = plan.levels[i];
-      levels_[i].evolved = padded_image(evolved_storage_[i], g.width, g.height);
-      levels_[i].smoothed = i == 0 ? levels_[0].evolved : cv::Mat1f(g.height, g.width);
-      levels_[i].response.create(g.height, g.width);
+      if (plan.starts_octave(i)) octave_begin = i;
+      response_in_chain_[i] = response_bands(g) >= 2 * threads;
+      if (response_in_chain_[i] && !keep_levels_) {
+        SharedImages& shared = shared_[static_cast<std::size_t>(g.octave)];
+        if (shared.smoothed.empty()) {
+          for (std::size_t turn = 0; turn < 2; ++turn) {
+            shared.evolved[turn] = padded_image(shared.evolved_storage[turn], g.width, g.height);
+          }
+          shared.smoothed.create(g.height, g.width);
+          shared.response.create(g.height, g.width);
+        }
+        levels_[i].evolved = shared.evolved[(i - octave_begin) % 2];
+        levels_[i].smoothed = i == 0 ? levels_[0].evolved : shared.smoothed;
+        levels_[i].response = shared.response;
+      } else {
+        levels_[i].evolved = padded_image(evolved_storage_[i], g.width, g.height);
+        levels_[i].smoothed = i == 0 ? levels_[0].evolved : cv::Mat1f(g.height, g.width);
+        levels_[i].response.create(g.height, g.width);
+      }
       const int s = g.derivative_radius;
       const std::vector<float> smooth = stages::derivative_smoothing_kernel(s);
       derivatives_[i] = {s, smooth.front(), smooth[s]};
@@ -381,7 +410,17 @@ class CpuBackend final : public ScaleSpaceBackend {
     }
   }
 
+  // The buffers an octave's levels take turns in (see prepare()).
+  struct SharedImages {
+    std::array<std::vector<float>, 2> evolved_storage;
+    std::array<cv::Mat1f, 2> evolved;
+    cv::Mat1f smoothed;
+    cv::Mat1f response;
+  };
+
   std::optional<ScaleSpacePlan> prepared_;
+  int prepared_threads_ = 0;
+  bool keep_levels_ = false;
   int width_ = 0;
   int max_taps_ = 1;
   GaussianKernel base_gaussian_;
@@ -392,6 +431,8 @@ class CpuBackend final : public ScaleSpaceBackend {
   // The FED reads one pixel beyond each row end of its start image and its result: these images live in
   // zero-initialised storage with the FED's row layout (padded_image; the FED writes only inside).
   std::vector<std::vector<float>> evolved_storage_;
+  std::vector<SharedImages> shared_;  // per octave
+  std::vector<bool> response_in_chain_;  // per level: its response runs in the chain, not beside it
   std::vector<float> start_storage_;
   cv::Mat1f start_;
   cv::Mat1f magnitude_;

@@ -61,6 +61,7 @@ TEST_P(BackendAgreement, MatchesReference) {
   const cv::Mat image = c.image();
   KAZESLAM_SKIP_IF_MISSING(image, test::opencv_samples_dir() / "graf1.png");
   Detector fast(c.options, c.backend, 2);
+  fast.keep_levels(true);
   Detector reference(c.options, BackendKind::Reference, 1);
   const Keypoints a = fast.detect(image);
   const Keypoints b = reference.detect(image);

@@ -16,6 +16,8 @@ namespace {
 
 using test::identical;
 
+// Nor on which levels take turns in shared buffers, which depends on the thread count (the levels whose
+// responses run in the chain) and on keep_levels.
 TEST(CpuBackend, ResultsDoNotDependOnTheThreadCount) {
   const cv::Mat image = test::textured_image(640, 480);
   Detector one({}, BackendKind::Cpu, 1);
@@ -24,6 +26,10 @@ TEST(CpuBackend, ResultsDoNotDependOnTheThreadCount) {
   const Keypoints a = one.detect(image);
   EXPECT_TRUE(identical(a, two.detect(image)));
   EXPECT_TRUE(identical(a, many.detect(image)));
+  for (Detector* detector : {&one, &many}) {
+    detector->keep_levels(true);
+    EXPECT_TRUE(identical(a, detector->detect(image)));
+  }
   for (std::size_t i = 0; i < one.plan()->level_count(); ++i) {
     EXPECT_EQ(cv::norm(one.backend().level(i).evolved, many.backend().level(i).evolved, cv::NORM_INF), 0.0);
     EXPECT_EQ(cv::norm(one.backend().level(i).response, many.backend().level(i).response, cv::NORM_INF), 0.0);
@@ -57,6 +63,7 @@ TEST(CpuBackend, EveryCompiledInstructionSetAgreesWithTheReference) {
   test::on_every_instruction_set([&](const char* name) {
     EXPECT_STREQ(cpu_simd_target(), name);
     Detector cpu({}, BackendKind::Cpu, 2);
+    cpu.keep_levels(true);
     test::expect_keypoints_agree(cpu.detect(image), expected);
     test::expect_levels_agree(cpu, reference);
   });
@@ -71,6 +78,7 @@ TEST(CpuBackend, LevelsNarrowerThanTheirKernelsAgreeWithTheReference) {
   options.border_margin = 0.0f;
   Detector cpu(options, BackendKind::Cpu, 2);
   Detector reference(options, BackendKind::Reference, 1);
+  cpu.keep_levels(true);
   cpu.detect(image);
   reference.detect(image);
   const LevelGeometry& deepest = cpu.plan()->levels.back();
