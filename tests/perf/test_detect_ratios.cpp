@@ -45,11 +45,14 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   //   Intel machine was at hand to measure it: the ratio can only have risen, so the floor still holds,
   //   but a 30% slowdown may no longer fall below it. Until it is re-measured it is committed to catch
   //   50%: at most 4.86 x 1.2 / 1.5 = 3.9x if ours got as much faster there as on the AMD VM (20%).
-  // - AuthenticAMD AVX2 (an EPYC, 2026-12-17, after those speedups), 4 runs: 7.56-8.02x (OpenCV 62-91 ms,
-  //   ours 8.3-11.6 ms; 6.26-6.99x in 15 runs before them); 30% slower: 6.12-6.14x measured, at most
-  //   6.17x. The floor leaves about 10% on either side.
+  // - AuthenticAMD AVX2 (an EPYC): 7.56-8.02x in 4 runs on 2026-12-17 morning (6.26-6.99x in 15 runs
+  //   before that day's speedups), 30% slower 6.12-6.14x. After the afternoon's (composed second
+  //   derivatives, levels sharing buffers, FED bands from a model; 2026-12-17 14:30), 12 runs: 7.49-9.31x
+  //   (OpenCV 65-100 ms of CPU time, ours 7.7-11.5 ms), 30% slower 6.17-6.85x in 10. That leaves no floor
+  //   with a margin on both sides (7.16-7.49x, under 5% each), so the floor is committed to catch 50%
+  //   (at most 9.31 / 1.5 = 6.2x) and leaves 10% below the smallest ratio measured.
   test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 4.2, 0.5}, {"AuthenticAMD AVX2", 6.8}},
+                                     {{"GenuineIntel AVX3", 4.2, 0.5}, {"AuthenticAMD AVX2", 6.8, 0.5}},
                                      31},
                                     [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
 }
