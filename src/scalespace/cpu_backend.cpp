@@ -331,8 +331,10 @@ class CpuBackend final : public ScaleSpaceBackend {
   // How many bands the FED of an image `rows` tall splits into on `threads` threads. Next to each
   // neighbour, a band recomputes a triangle of its rows, (steps - 1) / 2 rows' worth over the steps, so
   // its time is about (rows / bands + (steps - 1) / 2 per neighbour) times the rounds the threads need.
-  // The fewest bands with the least time: on 2 threads the deep octaves' levels, 60 rows and 17 to 29
-  // steps, run in 2 bands 1.4 to 1.6 times faster than in one, though 40% of the rows are computed twice.
+  // The fewest bands with the least time: on 2 threads even the deep octaves' levels, 60 rows and 17 to
+  // 29 steps, run in 2 bands, though 40% of their rows are computed twice. The model is optimistic there
+  // (1.45x for 24 steps); measured in isolation, medians of 300 runs: 80x60 with 24 steps 1.1-1.2x,
+  // 160x120 with 10 steps 1.4x faster than one band.
   static int fed_bands(int rows, int steps, int threads) {
     const auto time = [&](int bands) {
       const int rounds = (bands + threads - 1) / threads;
