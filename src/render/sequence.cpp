@@ -11,7 +11,6 @@
 #include <string>
 #include <utility>
 
-
 #include "kazeslam/io/image_file.hpp"
 #include "kazeslam/render/camera.hpp"
 #include "kazeslam/render/renderer.hpp"
@@ -21,6 +20,12 @@
 namespace kazeslam::render {
 
 namespace fs = std::filesystem;
+
+FrameFormat parse_frame_format(const std::string& name) {
+  if (name == "png") return FrameFormat::Png;
+  if (name == "pgm") return FrameFormat::Pgm;
+  throw std::invalid_argument("frame format '" + name + "' (expected png or pgm)");
+}
 
 namespace {
 
@@ -130,9 +135,10 @@ SequenceSummary render_sequence(const eval::Trajectory& trajectory, const std::v
   exposure.max_subframes = options.max_subframes;
   SequenceSummary summary;
   std::vector<std::string> names;
+  const std::string extension = options.frame_format == FrameFormat::Pgm ? ".pgm" : ".png";
   for (double stamp : frames) {
     const RenderedFrame frame = renderer.render(trajectory, stamp, exposure);
-    names.push_back("rgb/" + format_stamp(stamp) + ".png");
+    names.push_back("rgb/" + format_stamp(stamp) + extension);
     io::write_image(out_dir / names.back(), frame.image);
     ++summary.frames;
     summary.subframes += frame.subframes;

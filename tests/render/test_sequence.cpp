@@ -105,6 +105,28 @@ TEST_F(Sequence, WritesTumLayoutWhosePosesReadBack) {
   EXPECT_EQ(sequence->load(0).size(), cv::Size(96, 72));
 }
 
+TEST_F(Sequence, PgmFramesHoldThePngFramesPixels) {
+  const eval::Trajectory trajectory = procedural_trajectory(2.0, 3);
+  RenderOptions options = small_options(make_texture_dir());
+  options.max_frames = 2;
+  render_sequence(trajectory, {}, options, dir_ / "png");
+  options.frame_format = FrameFormat::Pgm;
+  render_sequence(trajectory, {}, options, dir_ / "pgm");
+
+  const std::vector<ListedFrame> listed = read_rgb_list(dir_ / "pgm" / "rgb.txt");
+  ASSERT_EQ(listed.size(), 2u);
+  EXPECT_EQ(listed[1].file, "rgb/0.033333.pgm");
+  const std::vector<cv::Mat> pgm = read_frames(dir_ / "pgm");
+  EXPECT_EQ(pgm[0].type(), CV_8UC1);
+  EXPECT_TRUE(identical(pgm, read_frames(dir_ / "png")));
+  // The io module reads it like any TUM folder.
+  EXPECT_EQ(cv::norm(io::open_tum_sequence(dir_ / "pgm")->load(1), pgm[1], cv::NORM_INF), 0.0);
+
+  EXPECT_EQ(parse_frame_format("pgm"), FrameFormat::Pgm);
+  EXPECT_EQ(parse_frame_format("png"), FrameFormat::Png);
+  EXPECT_THROW(parse_frame_format("jpg"), std::invalid_argument);
+}
+
 TEST_F(Sequence, ThirtyHertzWithoutStamps) {
   const std::vector<double> stamps = frame_stamps(procedural_trajectory(2.0, 1), {}, 30.0);
   ASSERT_EQ(stamps.size(), 61u);

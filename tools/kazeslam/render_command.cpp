@@ -32,6 +32,7 @@ struct RenderArgs {
   std::string out;
   std::string calib_yaml;
   std::string preset = "fr1";
+  std::string frame_format = "png";
   double duration_s = 30.0;
   render::RenderOptions options;
 };
@@ -67,6 +68,7 @@ class ProgressBar {
 
 void run(RenderArgs& args) {
   render::RenderOptions& options = args.options;
+  options.frame_format = render::parse_frame_format(args.frame_format);
   options.calibration =
       args.calib_yaml.empty() ? io::calibration_preset(args.preset) : io::read_calibration_yaml(args.calib_yaml);
 
@@ -146,6 +148,10 @@ void add_render_command(CLI::App& app) {
                   "Largest image motion between consecutive sub-frames, pixels")
       ->capture_default_str();
   cmd->add_option("--max-subframes", options.max_subframes, "Most sub-frames per frame")->capture_default_str();
+  cmd->add_option("--format", args->frame_format,
+                  "Frame files: png (TUM's) or pgm (uncompressed: reads 100 times faster, 1.5 times the space)")
+      ->check(CLI::IsMember({"png", "pgm"}))
+      ->capture_default_str();
   cmd->callback([args] { run(*args); });
 }
 

@@ -5,12 +5,21 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "kazeslam/eval/trajectory.hpp"
 #include "kazeslam/io/calibration.hpp"
 
 namespace kazeslam::render {
+
+// How the frames are stored. PNG is TUM's own format; a PGM is read 100 times faster (0.03 ms against
+// 3.1 ms for a 640x480 frame on the AMD VM of docs/performance.md, where PNG's inflate and unfiltering
+// would take most of a core at 300 frames per second) for 1.5 times the space.
+enum class FrameFormat { Png, Pgm };
+
+// "png" or "pgm"; throws std::invalid_argument for anything else.
+FrameFormat parse_frame_format(const std::string& name);
 
 struct RenderOptions {
   int width = 640;
@@ -25,6 +34,7 @@ struct RenderOptions {
   std::filesystem::path textures_dir;  // photographs for the walls; empty: the opencv-doc samples
   double max_blur_step_px = 1.0;       // sub-frames per frame: consecutive ones at most this far apart...
   int max_subframes = 64;              // ...up to this many
+  FrameFormat frame_format = FrameFormat::Png;
 };
 
 struct SequenceSummary {
@@ -45,7 +55,7 @@ std::vector<double> frame_stamps(const eval::Trajectory& trajectory, const std::
 
 // Renders the frames at frame_stamps(trajectory, stamps, calibration fps) (at most max_frames of them) into
 // `out_dir`, in the TUM RGB-D layout:
-//   rgb/<stamp>.png   8-bit grey PNG per frame, the stamp with 6 decimals
+//   rgb/<stamp>.png   8-bit grey PNG per frame (.pgm with FrameFormat::Pgm), the stamp with 6 decimals
 //   rgb.txt           `timestamp rgb/<stamp>.png`
 //   groundtruth.txt   the pose at every frame stamp and the trajectory's own poses between the first and the
 //                     last frame, camera-to-world (TUM: optical centre, x right, y down, z forward)
