@@ -4,4 +4,4 @@ kazeslam_add_module(pipeline
   SOURCES
     pipeline.cpp
   PUBLIC opencv_core kazeslam::io kazeslam::slam
-  PRIVATE Threads::Threads)
+  PRIVATE Threads::Threads TBB::tbb)

@@ -1,17 +1,17 @@
 // The stages of the tracking pipeline (pipeline.hpp draws them): the frame loader, the real-time arrival
-// clock, the reader thread, the detection worker, and the tracking loop that both schedules share.
+// clock, the reader thread, the detection task, and the tracking loop that both schedules share.
 #include "kazeslam/pipeline/pipeline.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <exception>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
 #include <utility>
+
+#include <tbb/task_group.h>
 
 #include "kazeslam/pipeline/bounded_queue.hpp"
 
@@ -142,67 +142,38 @@ Detection detect_timed(slam::Detector& detector, const cv::Mat& image) {
   return detection;
 }
 
-// Runs one detection at a time on its own thread while the caller tracks.
-class DetectionWorker {
+// One detection at a time, as a TBB task beside the caller's filter. collect() joins it: while the
+// caller waits it runs tasks of the detection's parallel loops (the detector runs them in the caller's
+// arena when it uses every core), so that detection and filter share the cores without a thread more
+// than there are cores, and the detection's loops never wait on a thread the filter has preempted.
+class DetectionTask {
  public:
-  explicit DetectionWorker(slam::Detector& detector) : detector_(detector), thread_([this] { serve(); }) {}
-  ~DetectionWorker() {
-    {
-      const std::lock_guard lock(mutex_);
-      quit_ = true;
+  explicit DetectionTask(slam::Detector& detector) : detector_(detector) {}
+  // Leaving the tracking loop early (an exception) waits for a detection still running; its own error
+  // is dropped then, since another one is on its way.
+  ~DetectionTask() {
+    try {
+      tasks_.wait();
+    } catch (...) {
     }
-    changed_.notify_all();
-    thread_.join();
   }
-  DetectionWorker(const DetectionWorker&) = delete;
-  DetectionWorker& operator=(const DetectionWorker&) = delete;
+  DetectionTask(const DetectionTask&) = delete;
+  DetectionTask& operator=(const DetectionTask&) = delete;
 
   void submit(cv::Mat image) {
-    {
-      const std::lock_guard lock(mutex_);
-      request_ = std::move(image);
-    }
-    changed_.notify_all();
+    tasks_.run([this, image = std::move(image)] { result_ = detect_timed(detector_, image); });
   }
 
-  // Waits for the submitted detection; rethrows the detector's exception.
+  // Waits for the submitted detection, helping it; rethrows the detector's exception.
   Detection collect() {
-    std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return result_ || error_; });
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    tasks_.wait();
     return *std::exchange(result_, std::nullopt);
   }
 
  private:
-  void serve() {
-    std::unique_lock lock(mutex_);
-    for (;;) {
-      changed_.wait(lock, [&] { return quit_ || request_; });
-      if (quit_) return;
-      const cv::Mat image = *std::exchange(request_, std::nullopt);
-      lock.unlock();
-      std::optional<Detection> result;
-      std::exception_ptr error;
-      try {
-        result = detect_timed(detector_, image);
-      } catch (...) {
-        error = std::current_exception();
-      }
-      lock.lock();
-      result_ = std::move(result);
-      error_ = error;
-      changed_.notify_all();
-    }
-  }
-
   slam::Detector& detector_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::optional<cv::Mat> request_;
-  std::optional<Detection> result_;
-  std::exception_ptr error_;
-  bool quit_ = false;
-  std::thread thread_;
+  tbb::task_group tasks_;
+  std::optional<Detection> result_;  // written by the task, read after wait()
 };
 
 }  // namespace
@@ -229,7 +200,7 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
   std::atomic<std::size_t> dropped = 0;
   FrameLoader loader(sequence, frames, clock ? &*clock : nullptr, dropped, stop);
   std::optional<ReaderThread> reader;
-  std::optional<DetectionWorker> worker;
+  std::optional<DetectionTask> worker;
   if (pipelined) {
     reader.emplace(loader, options.frames_in_flight);
     worker.emplace(detector);

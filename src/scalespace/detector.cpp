@@ -5,7 +5,6 @@
 #include <string>
 
 #include <opencv2/imgproc.hpp>
-#include <tbb/info.h>
 
 #include "kazeslam/scalespace/extrema.hpp"
 #include "scalespace/backends.hpp"
@@ -81,7 +80,9 @@ Detector::Detector(DetectorOptions options, BackendKind backend, int threads, co
     backend_ = make_backend(backend, opencl);
     backend_description_ = backend_->description();
   }
-  arena_ = std::make_unique<tbb::task_arena>(threads == 0 ? tbb::info::default_concurrency() : threads);
+  // With every core the detection runs in the caller's arena, so that a caller which runs it as a task
+  // beside other work can help it from that arena when its own work is done (pipeline::run_tracking).
+  if (threads > 0) arena_ = std::make_unique<tbb::task_arena>(threads);
 }
 
 Detector::~Detector() = default;
@@ -99,7 +100,7 @@ Keypoints Detector::detect(const cv::Mat& image, const cv::Mat& mask) {
   }
   times_ = {};
   Keypoints keypoints;
-  arena_->execute([&] {
+  const auto work = [&] {
     // The selection of the finer levels overlaps the computation of the last octave where the backend
     // allows; select() does the rest, or all of it.
     double early_ms = 0.0;
@@ -127,7 +128,12 @@ Keypoints Detector::detect(const cv::Mat& image, const cv::Mat& mask) {
     }
     keep_strongest(keypoints, static_cast<std::size_t>(options_.max_keypoints));
     times_.selection += clock.lap_ms();
-  });
+  };
+  if (arena_) {
+    arena_->execute(work);
+  } else {
+    work();
+  }
   return keypoints;
 }
 

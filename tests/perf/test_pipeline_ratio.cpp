@@ -48,8 +48,9 @@ void track(const fs::path& directory, Schedule schedule, slam::Detector& detecto
 }
 
 // The pipeline's purpose is to take work off the tracker's thread: reading and decoding go to the reader,
-// detection to its worker. So the ratio compares the CPU time of the thread that runs the tracker: all of
-// the work in the sequential schedule, the filter and the hand-offs in the pipelined one. A thread's CPU
+// detection to a TBB task beside the filter. So the ratio compares the CPU time of the thread that runs
+// the tracker: all of the work in the sequential schedule; in the pipelined one the filter, the hand-offs
+// and whatever part of the detection it takes on when it joins the task. A thread's CPU
 // time does not count the time other jobs hold the cores, so the ratio holds on a busy machine, where a
 // wall-time ratio of parallel work cannot (another job on the second core takes the overlap away: 0.98x
 // and 1.07x measured). The wall-time throughput is in docs/results.md (`kazeslam run --pipeline on|off`).
@@ -66,10 +67,14 @@ TEST(PipelineRatio, TrackerThreadWorkAgainstSequential) {
   // measured, at most 3.77 / 1.3 = 2.90x) is therefore within that noise; the floor catches a 50% one
   // (2.22-2.31x measured, at most 2.51x) and leaves 21% below the smallest ratio for the CI machine. On
   // AuthenticAMD AVX2 (2026-12-17): 2.69-3.08x in 8 runs, 50% slower 1.92x (at most 2.05x); its floor
-  // leaves 15% below and 12% above.
+  // leaves 15% below and 12% above. Since the tracker's thread joins the detection task instead of
+  // waiting for a worker thread (2026-12-17 evening), 2.24-2.59x in 11 runs there, 50% slower 1.45-1.65x
+  // in 3 (at most 1.73x); the floor leaves 13% below and 13% above. No Intel machine was at hand
+  // since: its floor is lowered by the same 16% the AMD ratios fell (2.70 -> 2.3x: 50% slower at most
+  // 3.77 x 0.84 / 1.5 = 2.1x there), an estimate until it is re-measured.
   test::expect_ratio_at_least_floor(
       {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST",
-       {{"GenuineIntel AVX3", 2.70, 0.5}, {"AuthenticAMD AVX2", 2.3, 0.5}},
+       {{"GenuineIntel AVX3", 2.3, 0.5}, {"AuthenticAMD AVX2", 1.95, 0.5}},
        9,
        test::TimeBase::CallerThreadCpu},
       [&] { track(frames.directory(), Schedule::Pipelined, *detector); },

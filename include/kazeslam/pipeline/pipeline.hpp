@@ -7,9 +7,11 @@
 //        |                        wants_detections()? ── yes: submit image k ──> detect(k)
 //        +-> BoundedQueue ──>     process(k): map management from k-1's           |
 //            (frames_in_flight)     detections, predict, match, RANSAC, update      |
-//                                 wait for detect(k) <────────────────────────────+
+//                                 join detect(k) <────────────────────────────────+
 //                                 add_detections(k), on_frame(k)
 //
+// Joining, the tracker's thread runs the detection's remaining parallel work itself (a TBB task_group
+// wait), so that the cores the filter leaves go to the detection and no thread waits idle for another.
 // Detection of frame k runs beside the filter on frame k because its keypoints are needed only at frame
 // k+1, where map management chooses which to initialise from the filter's predictions; whether frame k is
 // detected at all is decided before it is tracked (slam::MapOptions::detection_margin). The sequential

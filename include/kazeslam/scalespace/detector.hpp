@@ -18,7 +18,8 @@ namespace kazeslam::scalespace {
 
 class Detector {
  public:
-  // threads: 0 uses every core; the results do not depend on it. `opencl` selects the device of the
+  // threads: 0 uses every core, in the arena of the thread that calls detect(); N > 0, an arena of N
+  // threads of the detector's own. The results do not depend on it. `opencl` selects the device of the
   // opencl backend (and of auto). Throws std::runtime_error when the opencl backend cannot start.
   explicit Detector(DetectorOptions options = {}, BackendKind backend = BackendKind::Cpu, int threads = 0,
                     const OpenClOptions& opencl = {});
@@ -50,7 +51,7 @@ class Detector {
   int threads_;
   std::unique_ptr<ScaleSpaceBackend> backend_;
   std::string backend_description_;
-  std::unique_ptr<tbb::task_arena> arena_;
+  std::unique_ptr<tbb::task_arena> arena_;  // none with threads = 0
   std::optional<ScaleSpacePlan> plan_;
   cv::Mat1f input_;
   std::vector<std::vector<Candidate>> candidates_;
