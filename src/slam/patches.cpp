@@ -2,6 +2,7 @@
 #include "kazeslam/slam/patches.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -54,51 +55,71 @@ std::optional<Eigen::Matrix3d> plane_homography(const StoredPatch& patch, const 
                                                        n.transpose() * current.rotation);
 }
 
-// Current pixel -> pixel of the initial view.
-std::optional<Eigen::Vector2d> map_to_initial_view(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& homography,
-                                                   const PinholeCamera& camera) {
-  const std::optional<Eigen::Vector3d> ray = camera.back_project(pixel);
-  if (!ray) return std::nullopt;
-  return camera.project(homography * *ray);
-}
-
 }  // namespace
 
-std::optional<cv::Mat1f> predict_template(const StoredPatch& patch, const Eigen::Vector4d& point_world,
-                                          const CameraPose& current, const Eigen::Vector2d& predicted_pixel,
-                                          const PinholeCamera& camera, int template_size) {
+std::optional<TemplateWarp> template_warp(const StoredPatch& patch, const Eigen::Vector4d& point_world,
+                                         const CameraPose& current, const Eigen::Vector2d& predicted_pixel,
+                                         const PinholeCamera& camera, int template_size) {
   const std::optional<Eigen::Matrix3d> homography = plane_homography(patch, point_world, current);
   if (!homography) return std::nullopt;
-  const std::optional<Eigen::Vector2d> centre_image = map_to_initial_view(predicted_pixel, *homography, camera);
+  const std::optional<Eigen::Vector3d> centre_ray = camera.back_project(predicted_pixel);
+  if (!centre_ray) return std::nullopt;
+  const std::optional<Eigen::Vector2d> centre_image = camera.project(*homography * *centre_ray);
   if (!centre_image) return std::nullopt;
 
+  // The exact warp (undistort, homography, distort) at the corners, edge midpoints and centre of the
+  // template, offsets from the stored patch's centre pixel.
   const int half = template_size / 2;
   const double stored_half = (patch.pixels.cols - 1) / 2.0;
-  cv::Mat1f map_x(template_size, template_size), map_y(template_size, template_size);
-  // Each template pixel's ray starts the undistortion of the next one (and a row's first, of the row below).
-  std::optional<Eigen::Vector3d> row_start = camera.back_project(predicted_pixel - Eigen::Vector2d(half, half));
-  if (!row_start) return std::nullopt;
-  for (int dy = -half; dy <= half; ++dy) {
-    Eigen::Vector3d near = *row_start;
-    for (int dx = -half; dx <= half; ++dx) {
-      const std::optional<Eigen::Vector3d> ray = camera.back_project_near(predicted_pixel + Eigen::Vector2d(dx, dy), near);
+  std::array<std::array<Eigen::Vector2d, 3>, 3> samples;  // [row][column], offsets -half, 0, +half
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector2d pixel = predicted_pixel + Eigen::Vector2d((i - 1) * half, (j - 1) * half);
+      const std::optional<Eigen::Vector3d> ray = camera.back_project_near(pixel, *centre_ray);
       if (!ray) return std::nullopt;
-      near = *ray;
-      if (dx == -half) row_start = *ray;
       const std::optional<Eigen::Vector2d> image = camera.project(*homography * *ray);
       if (!image) return std::nullopt;
-      // Offset within the stored patch, relative to its centre pixel.
-      const Eigen::Vector2d in_patch = *image - *centre_image + Eigen::Vector2d::Constant(stored_half);
+      samples[j][i] = *image - *centre_image + Eigen::Vector2d::Constant(stored_half);
+    }
+  }
+  // Between them, the biquadratic through the nine. The warp is smooth over a template (its third
+  // derivatives are those of the lens distortion over a dozen pixels), so the interpolant stays within a
+  // few thousandths of a pixel of it, well under the 1/32 px of cv::remap's own interpolation grid
+  // (tests/slam/test_patches.cpp measures it against ray-plane intersection); 9 undistortions instead of
+  // one per template pixel were half of the matching time.
+  std::vector<std::array<double, 3>> weights(template_size);  // the Lagrange basis at offset d / half
+  for (int d = -half; d <= half; ++d) {
+    const double t = static_cast<double>(d) / half;
+    weights[d + half] = {0.5 * t * (t - 1.0), 1.0 - t * t, 0.5 * t * (t + 1.0)};
+  }
+  TemplateWarp warp{cv::Mat1f(template_size, template_size), cv::Mat1f(template_size, template_size)};
+  for (int y = 0; y < template_size; ++y) {
+    std::array<Eigen::Vector2d, 3> column_blend;  // the three columns' samples blended along y
+    for (int i = 0; i < 3; ++i) {
+      column_blend[i] = weights[y][0] * samples[0][i] + weights[y][1] * samples[1][i] + weights[y][2] * samples[2][i];
+    }
+    for (int x = 0; x < template_size; ++x) {
+      const Eigen::Vector2d in_patch =
+          weights[x][0] * column_blend[0] + weights[x][1] * column_blend[1] + weights[x][2] * column_blend[2];
       if (!(in_patch.x() >= 0.0 && in_patch.y() >= 0.0 && in_patch.x() <= patch.pixels.cols - 1.0 &&
             in_patch.y() <= patch.pixels.rows - 1.0)) {
         return std::nullopt;
       }
-      map_x(dy + half, dx + half) = static_cast<float>(in_patch.x());
-      map_y(dy + half, dx + half) = static_cast<float>(in_patch.y());
+      warp.x(y, x) = static_cast<float>(in_patch.x());
+      warp.y(y, x) = static_cast<float>(in_patch.y());
     }
   }
+  return warp;
+}
+
+std::optional<cv::Mat1f> predict_template(const StoredPatch& patch, const Eigen::Vector4d& point_world,
+                                          const CameraPose& current, const Eigen::Vector2d& predicted_pixel,
+                                          const PinholeCamera& camera, int template_size) {
+  const std::optional<TemplateWarp> warp =
+      template_warp(patch, point_world, current, predicted_pixel, camera, template_size);
+  if (!warp) return std::nullopt;
   cv::Mat1f templ;
-  cv::remap(patch.pixels, templ, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::remap(patch.pixels, templ, warp->x, warp->y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   return templ;
 }
 

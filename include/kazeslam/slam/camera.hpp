@@ -36,8 +36,8 @@ class PinholeCamera {
 
   // Pixel -> the ray (x, y, 1) through it in the camera frame; `jacobian` gets d ray / d pixel (3x2).
   std::optional<Eigen::Vector3d> back_project(const Eigen::Vector2d& pixel, Eigen::Matrix<double, 3, 2>* jacobian = nullptr) const;
-  // The same ray, with the undistortion started at the ray `near` of a neighbouring pixel: about half the
-  // Newton iterations, for a grid of nearby pixels (the warped template of a patch).
+  // The same ray, with the undistortion started at the ray `near` of a nearby pixel: fewer Newton
+  // iterations, for pixels around one already undistorted (the warped template of a patch).
   std::optional<Eigen::Vector3d> back_project_near(const Eigen::Vector2d& pixel, const Eigen::Vector3d& near) const;
 
   // Inside [margin, width - 1 - margin] x [margin, height - 1 - margin].

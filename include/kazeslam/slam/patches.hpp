@@ -34,11 +34,21 @@ struct StoredPatch {
 StoredPatch store_patch(const cv::Mat& image, const Eigen::Vector2d& centre, const CameraPose& pose,
                         const Eigen::Vector3d& normal_world, int size);
 
-// The template the feature should show around `predicted_pixel` seen from `current`: a template pixel q is
-// undistorted, taken through the plane homography into the initial view and distorted again; the offsets
-// are applied from the stored centre, so the template stays centred on the initialising pixel whatever the
-// error of the point estimate. Nothing when the warp leaves the stored patch or the geometry degenerates
-// (plane through the camera, point behind a view).
+// Where each pixel of the template around `predicted_pixel` seen from `current` falls in the stored patch
+// (maps for cv::remap): a template pixel q is undistorted, taken through the plane homography into the
+// initial view and distorted again, exactly at the template's corners, edge midpoints and centre and by
+// the biquadratic through those nine in between; the offsets are applied from the stored centre, so the
+// template stays centred on the initialising pixel whatever the error of the point estimate. Nothing
+// when the warp leaves the stored patch or the geometry degenerates (plane through the camera, point
+// behind a view).
+struct TemplateWarp {
+  cv::Mat1f x, y;  // template_size x template_size, stored-patch coordinates
+};
+std::optional<TemplateWarp> template_warp(const StoredPatch& patch, const Eigen::Vector4d& point_world,
+                                         const CameraPose& current, const Eigen::Vector2d& predicted_pixel,
+                                         const PinholeCamera& camera, int template_size);
+
+// The template the feature should show there: the stored patch resampled through template_warp().
 std::optional<cv::Mat1f> predict_template(const StoredPatch& patch, const Eigen::Vector4d& point_world,
                                           const CameraPose& current, const Eigen::Vector2d& predicted_pixel,
                                           const PinholeCamera& camera, int template_size);
