@@ -17,4 +17,4 @@ kazeslam_add_module(slam
     detector.cpp
     tracker.cpp
   PUBLIC opencv_core Eigen3::Eigen kazeslam::scalespace kazeslam::io
-  PRIVATE opencv_imgproc opencv_features2d hwy::hwy)
+  PRIVATE opencv_imgproc opencv_features2d hwy::hwy TBB::tbb)

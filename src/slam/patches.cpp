@@ -237,7 +237,8 @@ void PatchMatcher::add_feature(FeatureId id, const cv::KeyPoint& keypoint, const
   patches_[id] = store_patch(image, Eigen::Vector2d(keypoint.pt.x, keypoint.pt.y), pose, ray_world, options_.stored_size);
 }
 
-std::optional<Eigen::Vector2d> PatchMatcher::find(const SearchRequest& request, const CameraPose& pose, const cv::Mat& image) {
+std::optional<Eigen::Vector2d> PatchMatcher::find(const SearchRequest& request, const CameraPose& pose,
+                                                  const cv::Mat& image) const {
   const auto it = patches_.find(request.id);
   if (it == patches_.end()) return std::nullopt;
   const std::optional<cv::Mat1f> templ =

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "elapsed.hpp"
 #include "kazeslam/slam/inverse_depth.hpp"
@@ -266,19 +268,31 @@ std::vector<Match> Tracker::predict_and_match(const cv::Mat& grey, FrameStats& s
   stats.times.measurement_prediction = prediction_time.ms();
 
   const Elapsed matching_time;
+  std::vector<SearchRequest> requests(searchable.size());
+  for (std::size_t i = 0; i < searchable.size(); ++i) {
+    SearchRequest& request = requests[i];
+    request.id = searchable[i].id;
+    request.predicted_pixel = searchable[i].pixel;
+    request.innovation_covariance = searchable[i].innovation_covariance;
+    request.gate_chi2 = options_.gate_chi2;
+    request.point_world = homogeneous_world_point(state_.mean(), *state_.find(request.id));
+  }
+  // The searches are independent (10-40 us each): spread over the cores, isolated so that this thread
+  // takes no other work (a detection beside the filter) while it waits for them.
+  std::vector<std::optional<Eigen::Vector2d>> found(requests.size());
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(std::size_t{0}, requests.size(),
+                      [&](std::size_t i) { found[i] = matcher_->find(requests[i], pose, grey); });
+  });
+
   std::vector<Match> matches;
   std::size_t observation_index = 0;
-  for (const MeasurementPrediction& prediction : searchable) {
+  for (std::size_t i = 0; i < searchable.size(); ++i) {
+    const MeasurementPrediction& prediction = searchable[i];
     while (observations_[observation_index].id != prediction.id) ++observation_index;
     FeatureObservation& observation = observations_[observation_index];
     ++stats.searched;
-    SearchRequest request;
-    request.id = prediction.id;
-    request.predicted_pixel = prediction.pixel;
-    request.innovation_covariance = prediction.innovation_covariance;
-    request.gate_chi2 = options_.gate_chi2;
-    request.point_world = homogeneous_world_point(state_.mean(), *state_.find(prediction.id));
-    observation.measured = matcher_->find(request, pose, grey);
+    observation.measured = found[i];
     if (!observation.measured) {
       observation.outcome = MatchOutcome::NotFound;
       continue;

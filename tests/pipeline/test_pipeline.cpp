@@ -3,6 +3,7 @@
 #include "kazeslam/pipeline/pipeline.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <filesystem>
 #include <stdexcept>
@@ -114,6 +115,10 @@ TEST_F(PipelineTest, PipelinedResultsAreBitIdenticalToSequentialWhateverTheThrea
   expect_identical(sequential, track(with(Schedule::Pipelined), 1));
   expect_identical(sequential, track(with(Schedule::Pipelined, 1), 2));
   expect_identical(sequential, track(with(Schedule::Sequential), 0));
+  // The tracker's own parallel loops (the patch searches) and a detector with every core in the caller's
+  // arena, in an arena of one thread: the detection then runs only when the tracker joins it.
+  tbb::task_arena one_thread(1);
+  one_thread.execute([&] { expect_identical(sequential, track(with(Schedule::Pipelined), 0)); });
 }
 
 // AKAZE that fails on its `failing_call`-th detection.

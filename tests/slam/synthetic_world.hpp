@@ -87,7 +87,8 @@ class KnownCorrespondences final : public slam::FeatureMatcher {
   }
   void remove_feature(slam::FeatureId id) override { point_of_.erase(id); }
   void remove_all_features() override { point_of_.clear(); }
-  std::optional<Eigen::Vector2d> find(const slam::SearchRequest& request, const slam::CameraPose&, const cv::Mat&) override {
+  std::optional<Eigen::Vector2d> find(const slam::SearchRequest& request, const slam::CameraPose&,
+                                      const cv::Mat&) const override {
     const auto feature = point_of_.find(request.id);
     if (feature == point_of_.end()) return std::nullopt;
     const auto observation = observations_.find(feature->second);

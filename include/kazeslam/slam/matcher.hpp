@@ -42,8 +42,10 @@ class FeatureMatcher {
   virtual void remove_all_features() = 0;
 
   // Where the feature is in `image` (grey 8-bit), seen from the predicted `pose`; nothing when it is not
-  // found. The tracker discards answers outside the request's gate.
-  virtual std::optional<Eigen::Vector2d> find(const SearchRequest& request, const CameraPose& pose, const cv::Mat& image) = 0;
+  // found. The tracker discards answers outside the request's gate, and asks for a frame's features
+  // concurrently: find() must not change the matcher.
+  virtual std::optional<Eigen::Vector2d> find(const SearchRequest& request, const CameraPose& pose,
+                                              const cv::Mat& image) const = 0;
 };
 
 }  // namespace kazeslam::slam

@@ -77,7 +77,8 @@ class PatchMatcher final : public FeatureMatcher {
                    const cv::Mat& image) override;
   void remove_feature(FeatureId id) override { patches_.erase(id); }
   void remove_all_features() override { patches_.clear(); }
-  std::optional<Eigen::Vector2d> find(const SearchRequest& request, const CameraPose& pose, const cv::Mat& image) override;
+  std::optional<Eigen::Vector2d> find(const SearchRequest& request, const CameraPose& pose,
+                                      const cv::Mat& image) const override;
 
  private:
   PinholeCamera camera_;
