@@ -198,15 +198,16 @@ run_tracker() {
 }
 
 # ---------------------------------------------------------------- rendering
-render_dir() { echo "$OUT/render/${1}_exp${2}_n${MAX_FRAMES}"; }
+# render_dir SEQUENCE EXPOSURE [FORMAT]: PNG frames (TUM's format) unless FORMAT is pgm.
+render_dir() { echo "$OUT/render/${1}_exp${2}_n${MAX_FRAMES}${3:+_$3}"; }
 
-# Renders (sequence, exposure) once. The stamp file holds the exact command and the checksums of its
-# inputs; a folder whose stamp matches is reused, any other is rendered afresh.
+# Renders (sequence, exposure[, format]) once. The stamp file holds the exact command and the checksums of
+# its inputs; a folder whose stamp matches is reused, any other is rendered afresh.
 render_sequence() {
-  local seq=$1 exposure=$2 dir
-  dir=$(render_dir "$seq" "$exposure")
+  local seq=$1 exposure=$2 format=${3:-} dir
+  dir=$(render_dir "$seq" "$exposure" "$format")
   local cmd=("$KAZESLAM" render --trajectory "$(trajectory_of "$seq")" --timestamps "$(stamps_of "$seq")"
-    --out "$dir" --exposure "$exposure" --max-frames "$MAX_FRAMES" "${RENDER_FIXED[@]}")
+    --out "$dir" --exposure "$exposure" --max-frames "$MAX_FRAMES" "${RENDER_FIXED[@]}" ${format:+--format "$format"})
   local stamp
   # The program's path is left out (it is a fresh copy on every run); its arguments and inputs are in.
   stamp=$(printf '%q ' "${cmd[@]:1}"; echo; md5sum "$(trajectory_of "$seq")" "$(stamps_of "$seq")" | cut -d' ' -f1)
@@ -328,12 +329,16 @@ overlay_figure() {
 }
 
 # ---------------------------------------------------------------- combined runtime
-# Per detector configuration (fast, orb, akaze on cpu, akaze on OpenCL), on the first TIMING_FRAMES frames
-# of the timing render (--max-frames) with the default RANSAC seed: TIMING_REPEATS offline runs
-# sequential and pipelined, interleaved so that a change of the machine's load hits both alike, then one
-# real-time pipelined run. A warm-up run first fills the page cache and OpenCL's kernel cache.
+# Per detector configuration (fast, orb, akaze on cpu, akaze on OpenCL, each reading PGM frames; akaze on
+# cpu reading the PNG frames too), on the first TIMING_FRAMES frames of the timing render (--max-frames)
+# with the default RANSAC seed: TIMING_REPEATS offline runs sequential and pipelined, interleaved so that
+# a change of the machine's load hits both alike, then one real-time pipelined run. A warm-up run first
+# fills the page cache and OpenCL's kernel cache. The PGM render has the PNG render's pixels; decoding a
+# PNG takes 3 ms a frame here, as long as the whole filter, so the PNG rows time the decoder as much as
+# the tracker.
 run_timing() {
   local src
+  render_sequence fr1_room "$TIMING_EXPOSURE" pgm
   src=$(render_dir fr1_room "$TIMING_EXPOSURE")
   rm -rf "$OUT/timing"
   mkdir -p "$OUT/timing"
@@ -344,28 +349,32 @@ run_timing() {
   "$KAZESLAM" detect "$first_png" --backend opencl --json >"$OUT/timing/opencl_detect.json" \
     2>"$OUT/timing/opencl_detect.err" || true
 
-  local config det backend rep schedule prefix
-  for config in fast:cpu orb:cpu akaze:cpu akaze:opencl; do
-    det=${config%%:*} backend=${config##*:}
-    note "timing $det ($backend)"
-    run_tracker "$OUT/timing/${det}_${backend}_warmup" "$src" "$det" "$backend" on 0 --max-frames "$TIMING_FRAMES"
+  local config det backend format frames seq name rep schedule prefix
+  for config in fast:cpu:pgm orb:cpu:pgm akaze:cpu:pgm akaze:opencl:pgm akaze:cpu:png; do
+    IFS=: read -r det backend format <<<"$config"
+    # The manifest's sequence field names the frames' format: fr1_room.pgm, fr1_room.png.
+    seq=fr1_room.$format name=${det}_${backend}_${format}
+    frames=$src
+    [[ $format == png ]] || frames=$(render_dir fr1_room "$TIMING_EXPOSURE" "$format")
+    note "timing $det ($backend, $format frames)"
+    run_tracker "$OUT/timing/${name}_warmup" "$frames" "$det" "$backend" on 0 --max-frames "$TIMING_FRAMES"
     if [[ $RUN_STATUS != ok ]]; then
       # Reported as the error line in every row of this configuration.
-      manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" off 0 1 1 error \
-        "$OUT/timing/${det}_${backend}_warmup" "$RUN_LOAD" "$RUN_ERROR"
+      manifest_add timing "$seq" "$TIMING_EXPOSURE" "$det" "$backend" off 0 1 1 error \
+        "$OUT/timing/${name}_warmup" "$RUN_LOAD" "$RUN_ERROR"
       continue
     fi
     for ((rep = 1; rep <= TIMING_REPEATS; rep++)); do
       for schedule in off on; do
-        prefix="$OUT/timing/${det}_${backend}_${schedule}_${rep}"
-        run_tracker "$prefix" "$src" "$det" "$backend" "$schedule" 0 --max-frames "$TIMING_FRAMES"
-        manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" "$schedule" 0 "$rep" 1 \
+        prefix="$OUT/timing/${name}_${schedule}_${rep}"
+        run_tracker "$prefix" "$frames" "$det" "$backend" "$schedule" 0 --max-frames "$TIMING_FRAMES"
+        manifest_add timing "$seq" "$TIMING_EXPOSURE" "$det" "$backend" "$schedule" 0 "$rep" 1 \
           "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
       done
     done
-    prefix="$OUT/timing/${det}_${backend}_realtime"
-    run_tracker "$prefix" "$src" "$det" "$backend" on 1 --max-frames "$TIMING_FRAMES"
-    manifest_add timing fr1_room "$TIMING_EXPOSURE" "$det" "$backend" on 1 1 1 "$RUN_STATUS" "$prefix" \
+    prefix="$OUT/timing/${name}_realtime"
+    run_tracker "$prefix" "$frames" "$det" "$backend" on 1 --max-frames "$TIMING_FRAMES"
+    manifest_add timing "$seq" "$TIMING_EXPOSURE" "$det" "$backend" on 1 1 1 "$RUN_STATUS" "$prefix" \
       "$RUN_LOAD" "$RUN_ERROR"
   done
 }

@@ -997,13 +997,16 @@ class Report:
         self.emit("## Combined runtime", "",
                   f"The first {m['timing_frames']} frames (`--max-frames {m['timing_frames']}`) of the fr1_room "
                   f"render at {ms_label(m['timing_exposure'])} exposure (640x480), RANSAC seed 1, per detector: offline with `--pipeline off` (read, detect and filter one "
-                  f"after another on one thread) and `--pipeline on` (a reader thread, and detection of frame k on a "
-                  f"worker beside the filter on frame k: docs/design.md), {m['timing_repeats']} runs each, "
+                  f"after another on one thread, AKAZE's parallel loops on both cores) and `--pipeline on` (a reader thread, "
+                  f"and detection of frame k as a task beside the filter on frame k, which the tracker's thread joins when "
+                  f"its filter is done: docs/design.md), {m['timing_repeats']} runs each, "
                   f"interleaved, the run with the median frame rate shown; then one `--realtime` pipelined run "
                   f"(frames delivered at their stamps, dropped when the tracker is behind). The runs are one at a "
                   f"time, after an untimed warm-up run (page cache, OpenCL kernel cache). AKAZE uses every core "
                   f"(`--threads 0`). **Shared 2-core VM: indicative timings only**; the 1-minute load average at "
-                  f"the start of each shown run is given.", "")
+                  f"the start of each shown run is given. Every detector reads the frames from a PGM copy of the "
+                  f"render (the same pixels), AKAZE on cpu also from the PNG frames: decoding a 640x480 PNG takes "
+                  f"about 3 ms here, as long as the filter, which the reader thread must find beside the rest.", "")
         ocl = load_json(os.path.join(self.out, "timing", "opencl_detect.json"))
         if ocl:
             self.emit(f"OpenCL device: {ocl.get('backend_description', ocl.get('backend', '?'))}.", "")
@@ -1023,13 +1026,14 @@ class Report:
                   "latency is the one a live camera would see.", "")
         configs = []
         for r in runs:
-            key = (r["detector"], r["backend"])
+            key = (r["detector"], r["backend"], r["seq"])
             if key not in configs:
                 configs.append(key)
         summary = []
-        for det, backend in configs:
-            mine = [r for r in runs if (r["detector"], r["backend"]) == (det, backend)]
-            title = f"{DETECTOR_NAMES[det]}" + (f" ({backend})" if det == "akaze" else "")
+        for det, backend, seq_name in configs:
+            mine = [r for r in runs if (r["detector"], r["backend"], r["seq"]) == (det, backend, seq_name)]
+            frame_format = seq_name.rpartition(".")[2].upper() if "." in seq_name else "PNG"
+            title = f"{DETECTOR_NAMES[det]}" + (f" ({backend})" if det == "akaze" else "") + f", {frame_format} frames"
             self.emit(f"### {title}", "")
             failed = [r for r in mine if r["status"] != "ok"]
             if failed and not any(r["status"] == "ok" for r in mine):
