@@ -74,20 +74,40 @@ std::vector<FeatureId> FilterState::add_features(FeatureKind kind, std::size_t c
 void FilterState::remove_features(std::span<const FeatureId> ids) {
   std::vector<FeatureId> doomed(ids.begin(), ids.end());
   std::sort(doomed.begin(), doomed.end());
-  std::vector<Eigen::Index> kept_rows(camera_block::size);
-  for (Eigen::Index i = 0; i < camera_block::size; ++i) kept_rows[i] = i;
+  // The kept parameters as runs of consecutive old indices (the camera block, then the features between
+  // deleted ones), so that the covariance is copied block by block rather than entry by entry.
+  struct Run {
+    Eigen::Index from, length;
+  };
+  std::vector<Run> kept{{0, camera_block::size}};
   std::vector<FeatureSlot> kept_slots;
   kept_slots.reserve(slots_.size());
+  Eigen::Index kept_size = camera_block::size;
   for (FeatureSlot slot : slots_) {
     if (std::binary_search(doomed.begin(), doomed.end(), slot.id)) continue;
-    const Eigen::Index new_offset = static_cast<Eigen::Index>(kept_rows.size());
-    for (Eigen::Index i = 0; i < slot.size(); ++i) kept_rows.push_back(slot.offset + i);
-    slot.offset = new_offset;
+    if (kept.back().from + kept.back().length == slot.offset) {
+      kept.back().length += slot.size();
+    } else {
+      kept.push_back({slot.offset, slot.size()});
+    }
+    slot.offset = kept_size;
+    kept_size += slot.size();
     kept_slots.push_back(slot);
   }
   if (kept_slots.size() == slots_.size()) return;
-  mean_ = Eigen::VectorXd(mean_(kept_rows));
-  covariance_ = Eigen::MatrixXd(covariance_(kept_rows, kept_rows));
+  Eigen::VectorXd mean(kept_size);
+  Eigen::MatrixXd covariance(kept_size, kept_size);
+  for (Eigen::Index column = 0; const Run& columns : kept) {
+    mean.segment(column, columns.length) = mean_.segment(columns.from, columns.length);
+    for (Eigen::Index row = 0; const Run& rows : kept) {
+      covariance.block(row, column, rows.length, columns.length) =
+          covariance_.block(rows.from, columns.from, rows.length, columns.length);
+      row += rows.length;
+    }
+    column += columns.length;
+  }
+  mean_ = std::move(mean);
+  covariance_ = std::move(covariance);
   slots_ = std::move(kept_slots);
 }
 
