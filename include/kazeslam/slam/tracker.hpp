@@ -153,7 +153,11 @@ class Tracker {
   bool wants_detections() const;
 
   // One frame: `image` grey or BGR 8-bit of the calibration's size, `timestamp` in seconds. Never throws for
-  // bad input: the frame is reported degraded or lost instead, and the pose is always finite.
+  // bad input: the frame is reported degraded or lost instead, and the pose is always finite. Its patch
+  // searches run in parallel in the caller's TBB arena. It allocates covariance-sized blocks (about 1 MB
+  // with 60 features) several times a frame: with glibc, keep freed memory in the process as the kazeslam
+  // CLI does (tools/kazeslam/main.cpp), or each block faults its pages in afresh (a quarter of the filter's
+  // time on the fr1_room render).
   FrameResult process(const cv::Mat& image, double timestamp);
   // Keypoints of the image last given to process(), for new features at the next frame's map management;
   // must come before the next process(). Ignored when that image was unusable.
