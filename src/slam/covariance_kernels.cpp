@@ -6,6 +6,9 @@
 #include <algorithm>
 
 #include <hwy/highway.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "slam/covariance_kernels.hpp"
 
@@ -13,11 +16,13 @@ HWY_BEFORE_NAMESPACE();
 namespace kazeslam::slam::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Column blocks of four: per measurement column r, two vectors of W's rows i.. and four broadcasts of
-// W(j0..j0+3, r) feed eight independent multiply-adds, so that the loop is bound by arithmetic rather
-// than by loads. Rows below the diagonal block are all computed, so a few entries of the block above the
-// diagonal change too: the upper triangle is left for the caller to mirror.
-void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {
+// Columns [first, last) of the lower triangle, `first` a multiple of four. Column blocks of four: per
+// measurement column r, two vectors of W's rows i.. and four broadcasts of W(j0..j0+3, r) feed eight
+// independent multiply-adds, so that the loop is bound by arithmetic rather than by loads. Rows below
+// the diagonal block are all computed, so a few entries of the block above the diagonal change too: the
+// upper triangle is left for the caller to mirror.
+void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw,
+                  std::size_t first, std::size_t last) {
   const hn::ScalableTag<double> d;
   const std::size_t lanes = hn::Lanes(d);
   constexpr std::size_t kColumns = 4;
@@ -27,8 +32,8 @@ void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, st
     p[i + j * ldp] -= sum;
   };
 
-  std::size_t j0 = 0;
-  for (; j0 + kColumns <= n; j0 += kColumns) {
+  std::size_t j0 = first;
+  for (; j0 + kColumns <= last; j0 += kColumns) {
     double* column0 = p + j0 * ldp;
     double* column1 = column0 + ldp;
     double* column2 = column1 + ldp;
@@ -65,7 +70,7 @@ void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, st
       for (std::size_t c = 0; c < kColumns; ++c) scalar_entry(i, j0 + c);
     }
   }
-  for (std::size_t j = j0; j < n; ++j) {
+  for (std::size_t j = j0; j < last; ++j) {
     for (std::size_t i = j; i < n; ++i) scalar_entry(i, j);
   }
 }
@@ -79,7 +84,17 @@ namespace kazeslam::slam::kernels {
 HWY_EXPORT(SubtractGram);
 
 void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {
-  HWY_DYNAMIC_DISPATCH(SubtractGram)(p, n, ldp, w, k, ldw);
+  // Blocks of columns are independent and each entry is summed the same way whatever the split, so the
+  // result does not depend on the thread count. Isolated: a caller waiting here takes no other work of
+  // its arena (a detection beside the filter).
+  constexpr std::size_t kBlockColumns = 16;  // a multiple of the kernel's four
+  const std::size_t blocks = (n + kBlockColumns - 1) / kBlockColumns;
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks), [&](const tbb::blocked_range<std::size_t>& range) {
+      HWY_DYNAMIC_DISPATCH(SubtractGram)(p, n, ldp, w, k, ldw, range.begin() * kBlockColumns,
+                                         std::min(n, range.end() * kBlockColumns));
+    });
+  });
 }
 
 }  // namespace kazeslam::slam::kernels

@@ -6,6 +6,7 @@
 #include <random>
 
 #include <Eigen/Eigenvalues>
+#include <tbb/task_arena.h>
 
 #include "kazeslam/slam/feature_init.hpp"
 #include "kazeslam/slam/map_management.hpp"
@@ -179,6 +180,32 @@ TEST(EkfUpdate, SparseUpdateEqualsDenseTextbookUpdate) {
   EXPECT_LT((state.covariance() - expected_p).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_TRUE(state.covariance() == state.covariance().transpose());
   EXPECT_NEAR(state.orientation().norm(), 1.0, 1e-15);
+}
+
+// The covariance update runs its column blocks in parallel: bit for bit the same in arenas of 1, 2 and 3
+// threads, on a state of 25 features (163 parameters, 11 blocks) measured through 13 of them.
+TEST(EkfUpdate, SameResultWhateverTheThreadCount) {
+  const PinholeCamera camera(test::freiburg1_calibration());
+  FilterState initial = state_with_features(25, camera);
+  initial.covariance() = random_spd(initial.dimension(), 1e-4, 5);
+  std::vector<Match> matches;
+  for (FeatureId id = 1; id <= 25; id += 2) {
+    const MeasurementPrediction prediction = *predict_measurement(initial, *initial.find(id), camera, 1.0);
+    matches.push_back({prediction, prediction.pixel + Eigen::Vector2d(0.3, -0.2)});
+  }
+  const auto updated_in_arena = [&](int threads) {
+    FilterState state = initial;
+    tbb::task_arena arena(threads);
+    arena.execute([&] { EXPECT_TRUE(ekf_update(state, matches, 1.0)); });
+    return state;
+  };
+  const FilterState one = updated_in_arena(1);
+  EXPECT_NE(one.covariance(), initial.covariance());
+  for (const int threads : {2, 3}) {
+    const FilterState other = updated_in_arena(threads);
+    EXPECT_TRUE(other.mean() == one.mean()) << threads << " threads";
+    EXPECT_TRUE(other.covariance() == one.covariance()) << threads << " threads";
+  }
 }
 
 TEST(EkfUpdate, RefusesAnIndefiniteInnovationCovariance) {
