@@ -200,10 +200,10 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
   std::atomic<std::size_t> dropped = 0;
   FrameLoader loader(sequence, frames, clock ? &*clock : nullptr, dropped, stop);
   std::optional<ReaderThread> reader;
-  std::optional<DetectionTask> worker;
+  std::optional<DetectionTask> detection_task;
   if (pipelined) {
     reader.emplace(loader, options.frames_in_flight);
-    worker.emplace(detector);
+    detection_task.emplace(detector);
   }
 
   // The next frame the tracker takes: in real-time mode not before it arrives, and never once superseded.
@@ -235,7 +235,7 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
     out.load_error = std::move(frame->error);
     out.times.read = frame->read_ms;
     out.detected = !frame->image.empty() && tracker.wants_detections();
-    if (out.detected && worker) worker->submit(frame->image);
+    if (out.detected && detection_task) detection_task->submit(frame->image);
 
     const Clock::time_point track_start = Clock::now();
     out.result = tracker.process(frame->image, frame->timestamp);
@@ -243,8 +243,8 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
     out.times.track = ms_between(track_start, track_end);
 
     if (out.detected) {
-      Detection detection = worker ? worker->collect() : detect_timed(detector, frame->image);
-      if (worker) out.times.detect_wait = ms_between(track_end, Clock::now());
+      Detection detection = detection_task ? detection_task->collect() : detect_timed(detector, frame->image);
+      if (detection_task) out.times.detect_wait = ms_between(track_end, Clock::now());
       out.detections = std::move(detection.keypoints);
       out.times.detect = detection.ms;
       tracker.add_detections(out.detections);
