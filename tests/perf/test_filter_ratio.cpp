@@ -7,6 +7,7 @@
 #include <random>
 
 #include <Eigen/Core>
+#include <tbb/task_arena.h>
 
 #include "perf/ratio_harness.hpp"
 #include "support/filter_world.hpp"
@@ -43,11 +44,16 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // runs, both sides' times drifting up to 2x over minutes; a 30% slower filter 0.86-1.00x, within that
   // drift, so the floor there leaves 10% below the smallest ratio and catches a 50% slowdown (at most
   // 1.27 / 1.5 = 0.85x).
+  // On one thread, as the matrix product: the covariance update's parallel loops would add the TBB
+  // workers' hand-offs to the CPU time (1.03-1.08x measured with two threads), a cost of the schedule
+  // rather than of the filter's code.
+  tbb::task_arena one_thread(1);
   test::expect_ratio_at_least_floor(
-      {"1-point RANSAC filter frame, 50 inverse-depth features, vs fixed 208x208 matrix product",
+      {"1-point RANSAC filter frame, 50 inverse-depth features, 1 thread, vs fixed 208x208 matrix product",
        {{"GenuineIntel AVX3", 1.12}, {"AuthenticAMD AVX2", 0.98, 0.5}},
        201},
-      [&] { test::predict_and_ransac_update(world, camera, ++frame, random); }, [&] { product.run(); });
+      [&] { one_thread.execute([&] { test::predict_and_ransac_update(world, camera, ++frame, random); }); },
+      [&] { product.run(); });
 }
 
 }  // namespace
