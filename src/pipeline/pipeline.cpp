@@ -176,6 +176,15 @@ class DetectionTask {
   std::optional<Detection> result_;  // written by the task, read after wait()
 };
 
+// Real time: a camera system is set up before its first frame arrives. Detecting in the first frame
+// before the clock starts makes the detector's plan and buffers and warms the decoder, which otherwise
+// made the first frame the slowest of a run (AKAZE at 640x480: 26-33 ms of latency against at most 19-24
+// for the rest, docs/performance.md). The tracker sees nothing of it, so the results do not change.
+void prepare_detector(io::Sequence& sequence, slam::Detector& detector) {
+  const io::FrameLoad first = sequence.try_load(0, io::ImageMode::Grey);
+  if (!first.image.empty()) detector.detect(first.image);
+}
+
 }  // namespace
 
 void PipelineOptions::validate() const {
@@ -192,6 +201,7 @@ PipelineSummary run_tracking(io::Sequence& sequence, slam::Detector& detector, s
   const bool pipelined = options.schedule == Schedule::Pipelined;
   const std::size_t frames =
       options.max_frames > 0 ? std::min(options.max_frames, sequence.size()) : sequence.size();
+  if (options.realtime && frames > 0) prepare_detector(sequence, detector);
   const Clock::time_point start = Clock::now();
   const std::optional<ArrivalClock> clock =
       options.realtime

@@ -200,6 +200,8 @@ TEST_F(PipelineTest, RealTimeModeKeepsEveryFrameWhenTheTrackerKeepsUp) {
   const Run run = track(options, 1);
   EXPECT_EQ(run.summary.dropped, 0u);
   EXPECT_EQ(run.summary.tracked, open()->size());
+  // The detection that prepares the detector before the clock starts changes no result.
+  expect_identical(track(with(Schedule::Sequential), 1), run);
 }
 
 TEST_F(PipelineTest, MaxFramesTracksOnlyTheFirstFrames) {

@@ -18,7 +18,8 @@
 // schedule runs the same steps one after another on the caller's thread, so both give bit-identical
 // results whatever the thread counts.
 //
-// Real-time mode: frame k arrives at its timestamp's offset from the first (divided by playback_speed),
+// Real-time mode: the detector is first run once on frame 0, as a camera system is set up before it
+// streams; then frame k arrives at its timestamp's offset from the first (divided by playback_speed),
 // decoded, as from a camera; a frame is dropped when a newer one has arrived before the tracker could take
 // it. Offline mode tracks every frame as fast as it can.
 #pragma once
