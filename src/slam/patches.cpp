@@ -68,12 +68,14 @@ std::optional<TemplateWarp> template_warp(const StoredPatch& patch, const Eigen:
   if (!centre_image) return std::nullopt;
 
   // The exact warp (undistort, homography, distort) at the corners, edge midpoints and centre of the
-  // template, offsets from the stored patch's centre pixel.
+  // template, offsets from the stored patch's centre pixel. The centre maps to that pixel by definition.
   const int half = template_size / 2;
   const double stored_half = (patch.pixels.cols - 1) / 2.0;
   std::array<std::array<Eigen::Vector2d, 3>, 3> samples;  // [row][column], offsets -half, 0, +half
+  samples[1][1] = Eigen::Vector2d::Constant(stored_half);
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 3; ++i) {
+      if (i == 1 && j == 1) continue;
       const Eigen::Vector2d pixel = predicted_pixel + Eigen::Vector2d((i - 1) * half, (j - 1) * half);
       const std::optional<Eigen::Vector3d> ray = camera.back_project_near(pixel, *centre_ray);
       if (!ray) return std::nullopt;
