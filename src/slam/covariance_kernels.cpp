@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include <Eigen/Core>
 #include <hwy/highway.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -20,7 +21,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 // measurement column r, two vectors of W's rows i.. and four broadcasts of W(j0..j0+3, r) feed eight
 // independent multiply-adds, so that the loop is bound by arithmetic rather than by loads. Rows below
 // the diagonal block are all computed, so a few entries of the block above the diagonal change too: the
-// upper triangle is left for the caller to mirror.
+// caller mirrors the columns' lower part over them.
 void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw,
                   std::size_t first, std::size_t last) {
   const hn::ScalableTag<double> d;
@@ -83,16 +84,42 @@ namespace kazeslam::slam::kernels {
 
 HWY_EXPORT(SubtractGram);
 
+namespace {
+
+// Rows [first, last) of the upper triangle from columns [first, last) of the lower one, in square tiles
+// whose reads and writes both stay in cache. Run right after the block's update, while its columns are
+// still in cache.
+void mirror_block(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last) {
+  using Matrix = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  Matrix matrix(p, static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), Eigen::OuterStride<>(ldp));
+  const auto column = static_cast<Eigen::Index>(first);
+  const auto width = static_cast<Eigen::Index>(last - first);
+  for (Eigen::Index row = column + width; row < matrix.rows(); row += width) {
+    const Eigen::Index height = std::min(width, matrix.rows() - row);
+    matrix.block(column, row, width, height) = matrix.block(row, column, height, width).transpose();
+  }
+  for (Eigen::Index j = 0; j < width; ++j) {
+    for (Eigen::Index i = j + 1; i < width; ++i) matrix(column + j, column + i) = matrix(column + i, column + j);
+  }
+}
+
+}  // namespace
+
 void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {
   // Blocks of columns are independent and each entry is summed the same way whatever the split, so the
-  // result does not depend on the thread count. Isolated: a caller waiting here takes no other work of
-  // its arena (a detection beside the filter).
+  // result does not depend on the thread count. A block's mirror writes only rows of its own columns
+  // above the diagonal, which no other block reads or writes. Isolated: a caller waiting here takes no
+  // other work of its arena (a detection beside the filter).
   constexpr std::size_t kBlockColumns = 16;  // a multiple of the kernel's four
   const std::size_t blocks = (n + kBlockColumns - 1) / kBlockColumns;
   tbb::this_task_arena::isolate([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks), [&](const tbb::blocked_range<std::size_t>& range) {
-      HWY_DYNAMIC_DISPATCH(SubtractGram)(p, n, ldp, w, k, ldw, range.begin() * kBlockColumns,
-                                         std::min(n, range.end() * kBlockColumns));
+      for (std::size_t block = range.begin(); block < range.end(); ++block) {
+        const std::size_t first = block * kBlockColumns;
+        const std::size_t last = std::min(n, first + kBlockColumns);
+        HWY_DYNAMIC_DISPATCH(SubtractGram)(p, n, ldp, w, k, ldw, first, last);
+        mirror_block(p, n, ldp, first, last);
+      }
     });
   });
 }

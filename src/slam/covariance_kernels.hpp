@@ -8,10 +8,10 @@
 
 namespace kazeslam::slam::kernels {
 
-// P -= W W^T for the n x n column-major `p` (leading dimension ldp) and the n x k column-major `w`
-// (leading dimension ldw) on the lower triangle; entries above the diagonal are left undefined, for the
-// caller to restore with mirror_lower_triangle(). Blocks of columns run in parallel in the caller's TBB
-// arena; the result does not depend on the thread count.
+// P -= W W^T for the symmetric n x n column-major `p` (leading dimension ldp) and the n x k column-major
+// `w` (leading dimension ldw): computed on the lower triangle and mirrored, so that the result is exactly
+// symmetric. Blocks of columns run in parallel in the caller's TBB arena; the result does not depend on
+// the thread count.
 void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw);
 
 }  // namespace kazeslam::slam::kernels

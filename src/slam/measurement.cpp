@@ -223,7 +223,6 @@ bool ekf_update(FilterState& state, std::span<const Match> matches, double pixel
   state.mean() += increment;
   kernels::subtract_gram(p.data(), static_cast<std::size_t>(p.rows()), static_cast<std::size_t>(p.outerStride()),
                          w.data(), static_cast<std::size_t>(w.cols()), static_cast<std::size_t>(w.outerStride()));
-  mirror_lower_triangle(p);
   normalise_orientation(state);
   return true;
 }

@@ -7,7 +7,6 @@
 
 #include <Eigen/Core>
 
-#include "kazeslam/slam/state.hpp"
 #include "slam/covariance_kernels.hpp"
 #include "support/instruction_sets.hpp"
 
@@ -32,8 +31,7 @@ void expect_subtract_gram_matches_eigen() {
       kernels::subtract_gram(p_storage.data(), static_cast<std::size_t>(n), static_cast<std::size_t>(n + 3),
                              w_storage.data(), static_cast<std::size_t>(k), static_cast<std::size_t>(n + 5));
 
-      Eigen::MatrixXd result = p_storage.topRows(n);
-      mirror_lower_triangle(result);
+      const Eigen::MatrixXd result = p_storage.topRows(n);
       EXPECT_LE((result - expected).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()));
       EXPECT_TRUE(result == result.transpose());
       EXPECT_TRUE((p_storage.bottomRows(3).array() == 7.0).all()) << "rows past n are not the matrix's";
@@ -41,7 +39,7 @@ void expect_subtract_gram_matches_eigen() {
   }
 }
 
-TEST(CovarianceKernels, SubtractGramMatchesEigenOnTheLowerTriangle) {
+TEST(CovarianceKernels, SubtractGramMatchesEigenAndIsSymmetric) {
   test::on_every_instruction_set([](const char*) { expect_subtract_gram_matches_eigen(); });
 }
 
