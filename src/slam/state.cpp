@@ -178,9 +178,25 @@ void mirror_lower_triangle(Eigen::MatrixXd& matrix) {
   }
 }
 
+namespace {
+
+// x * 0 is 0 for a finite x and NaN otherwise, and a sum with a NaN is NaN: a vectorised reduction, where
+// Eigen's allFinite() tests one entry at a time.
+template <typename Block>
+bool all_finite(const Block& block) {
+  return (block.array() * 0.0).sum() == 0.0;
+}
+
+}  // namespace
+
 CovarianceHealth check_covariance(const Eigen::MatrixXd& covariance, bool full) {
   CovarianceHealth health;
-  health.finite = covariance.allFinite();
+  // Every writer of P keeps it symmetric (the updates mirror their lower triangle), so the cheap check,
+  // run every frame, reads the lower half; the full one reads the whole matrix.
+  for (Eigen::Index column = 0; column < covariance.cols() && health.finite; ++column) {
+    health.finite = all_finite(covariance.col(column).tail(covariance.rows() - column));
+  }
+  if (health.finite && full) health.finite = all_finite(covariance);
   if (!health.finite) return health;
   if ((covariance.diagonal().array() < 0.0).any()) health.positive_semidefinite = false;
   if (!full) return health;

@@ -250,7 +250,12 @@ TEST(CovarianceHealth, DetectsAndRepairsNonPsdMatrices) {
   ASSERT_TRUE(repair_covariance(broken));
   EXPECT_TRUE(check_covariance(broken, true).ok());
   EXPECT_NEAR((broken - original).norm(), 0.05, 1e-9);  // the Frobenius distance of the nearest PSD matrix
-  broken(3, 4) = std::numeric_limits<double>::quiet_NaN();
+  // A non-finite entry: the cheap check reads the lower triangle, the full one the whole matrix.
+  Eigen::MatrixXd upper_nan = broken;
+  upper_nan(3, 4) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(check_covariance(upper_nan, false).finite);
+  EXPECT_FALSE(check_covariance(upper_nan, true).finite);
+  broken(4, 3) = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(check_covariance(broken, false).finite);
   EXPECT_FALSE(repair_covariance(broken));
 }

@@ -125,8 +125,9 @@ struct CovarianceHealth {
   bool ok() const { return finite && symmetric && positive_semidefinite; }
 };
 
-// The cheap check (O(n^2): finite entries, non-negative diagonal) and, with `full`, exact symmetry and a
-// PSD test (O(n^3)/3: Cholesky of P + 1e-9 max(diag P) I, i.e. no eigenvalue below -1e-9 max(diag P)).
+// The cheap check (O(n^2): finite entries on and below the diagonal, non-negative diagonal) and, with
+// `full`, finite entries above it, exact symmetry and a PSD test (O(n^3)/3: Cholesky of
+// P + 1e-9 max(diag P) I, i.e. no eigenvalue below -1e-9 max(diag P)).
 CovarianceHealth check_covariance(const Eigen::MatrixXd& covariance, bool full);
 
 // The minimal repair of a symmetric matrix that is not PSD: symmetrise, then set its negative eigenvalues
