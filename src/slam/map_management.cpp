@@ -13,6 +13,7 @@ namespace kazeslam::slam {
 void MapOptions::validate() const {
   if (target_measured_features < 0) throw std::invalid_argument("map target_measured_features must not be negative");
   if (detection_margin < 0) throw std::invalid_argument("map detection_margin must not be negative");
+  if (initialisation_surplus < 0) throw std::invalid_argument("map initialisation_surplus must not be negative");
   if (grid_columns < 1 || grid_rows < 1) throw std::invalid_argument("map grid_columns and grid_rows must be at least 1");
   if (!(border_margin_px >= 0.0 && std::isfinite(border_margin_px))) {
     throw std::invalid_argument("map border_margin_px must be finite and non-negative");

@@ -165,8 +165,9 @@ void Tracker::manage_map(FrameStats& stats) {
     const std::optional<Eigen::Vector2d> pixel = predict_pixel(state_.mean(), slot, camera_);
     if (pixel && camera_.in_image(*pixel)) predicted.push_back(*pixel);
   }
-  std::vector<std::size_t> chosen = choose_new_features(previous_detections_, predicted, camera_.width(), camera_.height(),
-                                                        target - last_inliers_, options_.map);
+  const std::size_t wanted = target + static_cast<std::size_t>(options_.map.initialisation_surplus) - last_inliers_;
+  std::vector<std::size_t> chosen =
+      choose_new_features(previous_detections_, predicted, camera_.width(), camera_.height(), wanted, options_.map);
   const std::vector<FeatureId> evicted = features_to_evict(state_, options_.map, chosen.size());
   state_.remove_features(evicted);
   for (const FeatureId id : evicted) matcher_->remove_feature(id);

@@ -136,6 +136,9 @@ TEST(TrackerOptions, InvalidOptionsThrowNamingThem) {
   options.map.grid_columns = 0;
   EXPECT_THROW(Tracker(calibration, options), std::invalid_argument);
   options = {};
+  options.map.initialisation_surplus = -1;
+  EXPECT_THROW(Tracker(calibration, options), std::invalid_argument);
+  options = {};
   options.process_noise.linear_acceleration_std = -1.0;
   EXPECT_THROW(Tracker(calibration, options), std::invalid_argument);
 }

@@ -3,6 +3,7 @@
 // symmetric PSD and bounded in size.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <random>
 #include <set>
@@ -190,6 +191,28 @@ TEST(SyntheticWorld, LongRunStaysFiniteSymmetricPsdAndBounded) {
   EXPECT_LE(largest_dimension, static_cast<std::size_t>(13 + 6 * options.map.max_features));  // ...and held
   EXPECT_GT(deleted, 100u);
   EXPECT_EQ(count_lost(result.stats), 0u);
+}
+
+// The first frame with features to add starts from none measured: it adds the target, or the target and
+// the surplus. Afterwards the surplus keeps the measured count above the target for longer, so fewer
+// frames need detections (the turning camera keeps losing features), and tracking stays as good.
+TEST(SyntheticWorld, InitialisationSurplusAddsMoreFeaturesPerDetection) {
+  constexpr std::size_t kFrames = 300;
+  const auto points = ring_points(2500, 4);
+  const auto frames_adding = [](const SyntheticRun& run) {
+    return std::count_if(run.stats.begin(), run.stats.end(), [](const FrameStats& s) { return s.added > 0; });
+  };
+  const SyntheticRun reference = run(points, turning_pose, kFrames, {}, 5);
+  TrackerOptions options;
+  options.map.initialisation_surplus = 10;
+  const SyntheticRun surplus = run(points, turning_pose, kFrames, options, 5);
+
+  EXPECT_EQ(reference.stats[1].added, 25u);
+  EXPECT_EQ(surplus.stats[1].added, 35u);
+  EXPECT_LT(frames_adding(surplus), frames_adding(reference));
+  EXPECT_EQ(count_lost(surplus.stats), 0u);
+  std::cout << "frames adding features: " << frames_adding(reference) << " without a surplus, "
+            << frames_adding(surplus) << " with 10\n";
 }
 
 }  // namespace

@@ -157,6 +157,7 @@ void run_sequence(const RunArgs& args) {
   // One tick is one frame of the camera's nominal rate, as in the reference (its noise values are per frame).
   if (calibration.fps > 0.0) options.tick_seconds = 1.0 / calibration.fps;
   options.map.detection_margin = args.detection_margin;
+  options.map.initialisation_surplus = args.initialisation_surplus;
   options.map.max_feature_age = args.max_feature_age;
   options.ransac.seed = args.seed;
   options.ransac.inlier_threshold_px = args.ransac_threshold_px;
@@ -295,6 +296,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--detection-margin", args->detection_margin,
                   "Detect a frame only when the one before measured fewer than 25 + this many features "
                   "(large: every frame)")
+      ->capture_default_str();
+  cmd->add_option("--init-surplus", args->initialisation_surplus,
+                  "Initialise features up to 25 + this many measured, so that one detection serves several frames")
       ->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "Track only the first N frames (0: all)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of 1-point RANSAC's hypotheses")->capture_default_str();

@@ -28,6 +28,7 @@ struct RunArgs {
   std::uint64_t seed = slam::RansacOptions{}.seed;
   double ransac_threshold_px = slam::RansacOptions{}.inlier_threshold_px;
   int detection_margin = slam::MapOptions{}.detection_margin;
+  int initialisation_surplus = slam::MapOptions{}.initialisation_surplus;
   int max_feature_age = slam::MapOptions{}.max_feature_age;
   bool progress = true;  // on a terminal
   std::string viz_dir;    // overlays of detections, matches and RANSAC outcomes per frame

@@ -24,6 +24,11 @@ struct MapOptions {
   // it still needs features; a frame that turns out to need them without having been detected takes them
   // one frame later. A large margin detects every frame; 0 costs no measurable accuracy (docs/slam.md).
   int detection_margin = 0;
+  // A frame that initialises features adds enough of them to bring the last frame's measured count to
+  // target_measured_features + initialisation_surplus. 0 is the reference's rule (add what is missing):
+  // with an expensive detector it detects again whenever one feature is lost; a surplus lets one
+  // detection serve several frames, at the cost of a larger state (docs/slam.md measures the trade).
+  int initialisation_surplus = 0;
   // The image is divided into grid_columns x grid_rows cells; a new feature needs a cell that holds no
   // predicted feature, and each cell receives at most one per frame.
   int grid_columns = 8;
