@@ -330,7 +330,8 @@ overlay_figure() {
 
 # ---------------------------------------------------------------- combined runtime
 # Per detector configuration (fast, orb, akaze on cpu, akaze on OpenCL, each reading PGM frames; akaze on
-# cpu reading the PNG frames too), on the first TIMING_FRAMES frames of the timing render (--max-frames)
+# cpu reading the PNG frames too, and with an initialisation surplus of 5 features, docs/slam.md, which
+# changes the tracking and so the accuracy), on the first TIMING_FRAMES frames of the timing render (--max-frames)
 # with the default RANSAC seed: TIMING_REPEATS offline runs sequential and pipelined, interleaved so that
 # a change of the machine's load hits both alike, then one real-time pipelined run. A warm-up run first
 # fills the page cache and OpenCL's kernel cache. The PGM render has the PNG render's pixels; decoding a
@@ -349,15 +350,19 @@ run_timing() {
   "$KAZESLAM" detect "$first_png" --backend opencl --json >"$OUT/timing/opencl_detect.json" \
     2>"$OUT/timing/opencl_detect.err" || true
 
-  local config det backend format frames seq name rep schedule prefix
-  for config in fast:cpu:pgm orb:cpu:pgm akaze:cpu:pgm akaze:opencl:pgm akaze:cpu:png; do
-    IFS=: read -r det backend format <<<"$config"
-    # The manifest's sequence field names the frames' format: fr1_room.pgm, fr1_room.png.
+  local config det backend format surplus frames seq name rep schedule prefix
+  for config in fast:cpu:pgm:0 orb:cpu:pgm:0 akaze:cpu:pgm:0 akaze:opencl:pgm:0 akaze:cpu:png:0 akaze:cpu:pgm:5; do
+    IFS=: read -r det backend format surplus <<<"$config"
+    # The manifest's sequence field names the frames' format and any surplus: fr1_room.pgm,
+    # fr1_room.png, fr1_room.pgm.surplus5.
     seq=fr1_room.$format name=${det}_${backend}_${format}
+    ((surplus == 0)) || { seq+=.surplus$surplus; name+=_surplus$surplus; }
     frames=$src
     [[ $format == png ]] || frames=$(render_dir fr1_room "$TIMING_EXPOSURE" "$format")
-    note "timing $det ($backend, $format frames)"
-    run_tracker "$OUT/timing/${name}_warmup" "$frames" "$det" "$backend" on 0 --max-frames "$TIMING_FRAMES"
+    note "timing $det ($backend, $format frames, initialisation surplus $surplus)"
+    local tracker_args=(--max-frames "$TIMING_FRAMES")
+    ((surplus == 0)) || tracker_args+=(--init-surplus "$surplus")
+    run_tracker "$OUT/timing/${name}_warmup" "$frames" "$det" "$backend" on 0 "${tracker_args[@]}"
     if [[ $RUN_STATUS != ok ]]; then
       # Reported as the error line in every row of this configuration.
       manifest_add timing "$seq" "$TIMING_EXPOSURE" "$det" "$backend" off 0 1 1 error \
@@ -367,13 +372,13 @@ run_timing() {
     for ((rep = 1; rep <= TIMING_REPEATS; rep++)); do
       for schedule in off on; do
         prefix="$OUT/timing/${name}_${schedule}_${rep}"
-        run_tracker "$prefix" "$frames" "$det" "$backend" "$schedule" 0 --max-frames "$TIMING_FRAMES"
+        run_tracker "$prefix" "$frames" "$det" "$backend" "$schedule" 0 "${tracker_args[@]}"
         manifest_add timing "$seq" "$TIMING_EXPOSURE" "$det" "$backend" "$schedule" 0 "$rep" 1 \
           "$RUN_STATUS" "$prefix" "$RUN_LOAD" "$RUN_ERROR"
       done
     done
     prefix="$OUT/timing/${name}_realtime"
-    run_tracker "$prefix" "$frames" "$det" "$backend" on 1 --max-frames "$TIMING_FRAMES"
+    run_tracker "$prefix" "$frames" "$det" "$backend" on 1 "${tracker_args[@]}"
     manifest_add timing "$seq" "$TIMING_EXPOSURE" "$det" "$backend" on 1 1 1 "$RUN_STATUS" "$prefix" \
       "$RUN_LOAD" "$RUN_ERROR"
   done

@@ -1006,7 +1006,11 @@ class Report:
                   f"(`--threads 0`). **Shared 2-core VM: indicative timings only**; the 1-minute load average at "
                   f"the start of each shown run is given. Every detector reads the frames from a PGM copy of the "
                   f"render (the same pixels), AKAZE on cpu also from the PNG frames: decoding a 640x480 PNG takes "
-                  f"about 3 ms here, as long as the filter, which the reader thread must find beside the rest.", "")
+                  f"about 3 ms here, as long as the filter, which the reader thread must find beside the rest. "
+                  f"AKAZE on cpu runs once more with `--init-surplus 5`: each initialisation adds features up to "
+                  f"30 measured instead of the reference's 25, so that a detection lasts for several frames "
+                  f"(docs/slam.md measures what that does to the error; the trajectory differs from the "
+                  f"other AKAZE runs).", "")
         ocl = load_json(os.path.join(self.out, "timing", "opencl_detect.json"))
         if ocl:
             self.emit(f"OpenCL device: {ocl.get('backend_description', ocl.get('backend', '?'))}.", "")
@@ -1032,8 +1036,13 @@ class Report:
         summary = []
         for det, backend, seq_name in configs:
             mine = [r for r in runs if (r["detector"], r["backend"], r["seq"]) == (det, backend, seq_name)]
-            frame_format = seq_name.rpartition(".")[2].upper() if "." in seq_name else "PNG"
-            title = f"{DETECTOR_NAMES[det]}" + (f" ({backend})" if det == "akaze" else "") + f", {frame_format} frames"
+            # fr1_room.FORMAT, with .surplusN when the run initialises features up to 25 + N.
+            parts = seq_name.split(".", 2)
+            frame_format = parts[1] if len(parts) > 1 else "png"
+            variant = parts[2] if len(parts) > 2 else ""
+            title = f"{DETECTOR_NAMES[det]}" + (f" ({backend})" if det == "akaze" else "") + f", {frame_format.upper()} frames"
+            if variant.startswith("surplus"):
+                title += f", `--init-surplus {variant[len('surplus'):]}`"
             self.emit(f"### {title}", "")
             failed = [r for r in mine if r["status"] != "ok"]
             if failed and not any(r["status"] == "ok" for r in mine):
