@@ -84,16 +84,12 @@ namespace kazeslam::slam::kernels {
 
 HWY_EXPORT(SubtractGram);
 
-namespace {
-
-// Rows [first, last) of the upper triangle from columns [first, last) of the lower one, in square tiles
-// whose reads and writes both stay in cache. Run right after the block's update, while its columns are
-// still in cache.
-void mirror_block(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last) {
+void mirror_lower_columns(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last) {
   using Matrix = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
   Matrix matrix(p, static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), Eigen::OuterStride<>(ldp));
   const auto column = static_cast<Eigen::Index>(first);
   const auto width = static_cast<Eigen::Index>(last - first);
+  // Square tiles, so that both the reads down the columns and the writes along the rows stay in cache.
   for (Eigen::Index row = column + width; row < matrix.rows(); row += width) {
     const Eigen::Index height = std::min(width, matrix.rows() - row);
     matrix.block(column, row, width, height) = matrix.block(row, column, height, width).transpose();
@@ -102,8 +98,6 @@ void mirror_block(double* p, std::size_t n, std::size_t ldp, std::size_t first, 
     for (Eigen::Index i = j + 1; i < width; ++i) matrix(column + j, column + i) = matrix(column + i, column + j);
   }
 }
-
-}  // namespace
 
 void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {
   // Blocks of columns are independent and each entry is summed the same way whatever the split, so the
@@ -118,7 +112,7 @@ void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, s
         const std::size_t first = block * kBlockColumns;
         const std::size_t last = std::min(n, first + kBlockColumns);
         HWY_DYNAMIC_DISPATCH(SubtractGram)(p, n, ldp, w, k, ldw, first, last);
-        mirror_block(p, n, ldp, first, last);
+        mirror_lower_columns(p, n, ldp, first, last);  // while the block is in cache
       }
     });
   });

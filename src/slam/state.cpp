@@ -9,6 +9,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "slam/covariance_kernels.hpp"
+
 namespace kazeslam::slam {
 
 FilterState::FilterState()
@@ -163,18 +165,11 @@ void FilterState::reparametrise_feature(FeatureId id, FeatureKind kind, const Ei
 
 void mirror_lower_triangle(Eigen::MatrixXd& matrix) {
   assert(matrix.rows() == matrix.cols());
-  // Tiles keep both the read (a block column of the lower part) and the write in cache.
-  constexpr Eigen::Index kTile = 32;
-  const Eigen::Index n = matrix.rows();
-  for (Eigen::Index column = 0; column < n; column += kTile) {
-    const Eigen::Index width = std::min(kTile, n - column);
-    for (Eigen::Index row = column + width; row < n; row += kTile) {
-      const Eigen::Index height = std::min(kTile, n - row);
-      matrix.block(column, row, width, height) = matrix.block(row, column, height, width).transpose();
-    }
-    for (Eigen::Index j = 0; j < width; ++j) {
-      for (Eigen::Index i = j + 1; i < width; ++i) matrix(column + j, column + i) = matrix(column + i, column + j);
-    }
+  constexpr std::size_t kTile = 32;
+  const auto n = static_cast<std::size_t>(matrix.rows());
+  for (std::size_t column = 0; column < n; column += kTile) {
+    kernels::mirror_lower_columns(matrix.data(), n, static_cast<std::size_t>(matrix.outerStride()), column,
+                                  std::min(n, column + kTile));
   }
 }
 

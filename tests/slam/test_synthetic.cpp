@@ -195,7 +195,7 @@ TEST(SyntheticWorld, LongRunStaysFiniteSymmetricPsdAndBounded) {
 
 // The first frame with features to add starts from none measured: it adds the target, or the target and
 // the surplus. Afterwards the surplus keeps the measured count above the target for longer, so fewer
-// frames need detections (the turning camera keeps losing features), and tracking stays as good.
+// frames need detections (the turning camera keeps losing features), and no frame is lost.
 TEST(SyntheticWorld, InitialisationSurplusAddsMoreFeaturesPerDetection) {
   constexpr std::size_t kFrames = 300;
   const auto points = ring_points(2500, 4);
