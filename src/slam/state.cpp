@@ -188,10 +188,13 @@ CovarianceHealth check_covariance(const Eigen::MatrixXd& covariance, bool full) 
   CovarianceHealth health;
   // Every writer of P keeps it symmetric (the updates mirror their lower triangle), so the cheap check,
   // run every frame, reads the lower half; the full one reads the whole matrix.
-  for (Eigen::Index column = 0; column < covariance.cols() && health.finite; ++column) {
-    health.finite = all_finite(covariance.col(column).tail(covariance.rows() - column));
+  if (full) {
+    health.finite = all_finite(covariance);
+  } else {
+    for (Eigen::Index column = 0; column < covariance.cols() && health.finite; ++column) {
+      health.finite = all_finite(covariance.col(column).tail(covariance.rows() - column));
+    }
   }
-  if (health.finite && full) health.finite = all_finite(covariance);
   if (!health.finite) return health;
   if ((covariance.diagonal().array() < 0.0).any()) health.positive_semidefinite = false;
   if (!full) return health;
