@@ -368,6 +368,14 @@ def join_words(items, empty="none"):
 
 
 # ------------------------------------------------------------------ formatting
+def timing_variant(seq_name):
+    """The frame format and initialisation surplus ("" for none) of a timing run's sequence field:
+    fr1_room.FORMAT, with .surplusN when the run initialises features up to 25 + N."""
+    parts = seq_name.split(".", 2)
+    frame_format = parts[1] if len(parts) > 1 else "png"
+    variant = parts[2] if len(parts) > 2 else ""
+    return frame_format, variant[len("surplus"):] if variant.startswith("surplus") else ""
+
 
 def ms_label(exposure):
     return f"{float(exposure) * 1000:g} ms"
@@ -994,6 +1002,12 @@ class Report:
     def timing(self):
         m = self.meta
         runs = [r for r in self.runs if r["kind"] == "timing"]
+        surpluses = sorted({timing_variant(r["seq"])[1] for r in runs} - {""})
+        surplus_text = "".join(
+            f" AKAZE on cpu runs once more with `--init-surplus {n}`: each initialisation adds features up to "
+            f"{25 + int(n)} measured instead of the reference's 25, so that a detection lasts for several frames "
+            f"(docs/slam.md measures what that does to the error; the trajectory differs from the other AKAZE "
+            f"runs)." for n in surpluses)
         self.emit("## Combined runtime", "",
                   f"The first {m['timing_frames']} frames (`--max-frames {m['timing_frames']}`) of the fr1_room "
                   f"render at {ms_label(m['timing_exposure'])} exposure (640x480), RANSAC seed 1, per detector: offline with `--pipeline off` (read, detect and filter one "
@@ -1006,11 +1020,8 @@ class Report:
                   f"(`--threads 0`). **Shared 2-core VM: indicative timings only**; the 1-minute load average at "
                   f"the start of each shown run is given. Every detector reads the frames from a PGM copy of the "
                   f"render (the same pixels), AKAZE on cpu also from the PNG frames: decoding a 640x480 PNG takes "
-                  f"about 3 ms here, as long as the filter, which the reader thread must find beside the rest. "
-                  f"AKAZE on cpu runs once more with `--init-surplus 5`: each initialisation adds features up to "
-                  f"30 measured instead of the reference's 25, so that a detection lasts for several frames "
-                  f"(docs/slam.md measures what that does to the error; the trajectory differs from the "
-                  f"other AKAZE runs).", "")
+                  f"about 3 ms here, as long as the filter, which the reader thread must find beside the rest."
+                  + surplus_text, "")
         ocl = load_json(os.path.join(self.out, "timing", "opencl_detect.json"))
         if ocl:
             self.emit(f"OpenCL device: {ocl.get('backend_description', ocl.get('backend', '?'))}.", "")
@@ -1036,13 +1047,10 @@ class Report:
         summary = []
         for det, backend, seq_name in configs:
             mine = [r for r in runs if (r["detector"], r["backend"], r["seq"]) == (det, backend, seq_name)]
-            # fr1_room.FORMAT, with .surplusN when the run initialises features up to 25 + N.
-            parts = seq_name.split(".", 2)
-            frame_format = parts[1] if len(parts) > 1 else "png"
-            variant = parts[2] if len(parts) > 2 else ""
+            frame_format, surplus = timing_variant(seq_name)
             title = f"{DETECTOR_NAMES[det]}" + (f" ({backend})" if det == "akaze" else "") + f", {frame_format.upper()} frames"
-            if variant.startswith("surplus"):
-                title += f", `--init-surplus {variant[len('surplus'):]}`"
+            if surplus:
+                title += f", `--init-surplus {surplus}`"
             self.emit(f"### {title}", "")
             failed = [r for r in mine if r["status"] != "ok"]
             if failed and not any(r["status"] == "ok" for r in mine):
