@@ -31,22 +31,33 @@ __kernel void conductivity(__global const float* smoothed, __global float* c, la
   store(conductivity_of(dx * dx + dy * dy, k, diffusivity), c + pixel_offset(g, x, y));
 }
 
-// One explicit step (stages::fed_step) of the vector at (x, y): L += tau/2 * sum over the 4 neighbours
-// j inside the image of (c_i + c_j)(L_j - L_i), no flux across the border, summed in the reference's
-// order. The neighbours beyond the left and right borders are read from the row margins and discarded.
-INLINE void fed_step_at(__global const float* src, __global float* dst, __global const float* c, layout_t g, int x,
-                        int y, float half_tau) {
-  __global const float* row = src + pixel_offset(g, x, y);
-  __global const float* c_row = c + pixel_offset(g, x, y);
-  const floatv v = load(row);
-  const floatv ci = load(c_row);
+// One explicit step (stages::fed_step) of the vector at column x of a row: L += tau/2 * sum over the 4
+// neighbours j inside the image of (c_i + c_j)(L_j - L_i), no flux across the border, summed in the
+// reference's order. `up` and `down` (and their conductivities) are the rows above and below, read only
+// where has_up and has_down say they exist; the neighbours beyond the left and right borders are read
+// from the row margins and discarded.
+INLINE void fed_step_in_row(__global const float* up, __global const float* row, __global const float* down,
+                            __global const float* c_up, __global const float* c_row, __global const float* c_down,
+                            bool has_up, bool has_down, __global float* out, int x, int width, float half_tau) {
+  const floatv v = load(row + x);
+  const floatv ci = load(c_row + x);
   const intv column = x + LANES;
   const floatv zero = 0.0f;
-  floatv flux = select(zero, (ci + load(c_row + 1)) * (load(row + 1) - v), column + 1 < g.x);
-  flux += select(zero, (ci + load(c_row - 1)) * (load(row - 1) - v), column > 0);
-  if (y + 1 < g.y) flux += (ci + load(c_row + g.z)) * (load(row + g.z) - v);
-  if (y > 0) flux += (ci + load(c_row - g.z)) * (load(row - g.z) - v);
-  store(v + half_tau * flux, dst + pixel_offset(g, x, y));
+  floatv flux = select(zero, (ci + load(c_row + x + 1)) * (load(row + x + 1) - v), column + 1 < width);
+  flux += select(zero, (ci + load(c_row + x - 1)) * (load(row + x - 1) - v), column > 0);
+  if (has_down) flux += (ci + load(c_down + x)) * (load(down + x) - v);
+  if (has_up) flux += (ci + load(c_up + x)) * (load(up + x) - v);
+  store(v + half_tau * flux, out + x);
+}
+
+// fed_step_in_row at pixel (x, y) of images of layout g.
+INLINE void fed_step_at(__global const float* src, __global float* dst, __global const float* c, layout_t g, int x,
+                        int y, float half_tau) {
+  const int up = pixel_offset(g, 0, max(y - 1, 0));
+  const int row = pixel_offset(g, 0, y);
+  const int down = pixel_offset(g, 0, min(y + 1, g.y - 1));
+  fed_step_in_row(src + up, src + row, src + down, c + up, c + row, c + down, y > 0, y + 1 < g.y, dst + row, x, g.x,
+                  half_tau);
 }
 
 // One step over the image, one vector per work-item.
@@ -75,5 +86,46 @@ __kernel void fed_steps_in_one_group(__global const float* start, __global float
       for (int x = x0; x < g.x; x += x_stride) fed_step_at(src, dst, c, g, x, y, half_taus[first + j]);
     }
     barrier(CLK_GLOBAL_MEM_FENCE);
+  }
+}
+
+// Every FED step of a level in one launch, for devices whose work-groups run as threads of a CPU: one
+// work-item per work-group (no barriers, which cost PoCL 5-10x), each computing the rows [y_begin, y_end)
+// = [height b / bands, height (b + 1) / bands) of band b as a row wavefront. Step j computes row y as
+// soon as step j - 1 has row y + 1, so each intermediate image lives in a ring of three rows that stays
+// in the core's cache (`rings`: 3 (steps - 1) rows of the level's pitch per band), and the level is read
+// once and written once instead of once per step. The rows beyond the band that its later steps need (one
+// fewer per step, a triangle) are computed again by the neighbouring band with the same instructions, so
+// the result does not depend on the band count. Steps and half_taus as in fed_steps_in_one_group.
+__kernel void fed_steps_in_bands(__global const float* start, __global float* result, __global float* rings,
+                                 __global const float* c, layout_t g, __constant float* half_taus, int first,
+                                 int steps, int bands) {
+  const int band = get_global_id(0);
+  if (band >= bands) return;
+  const int y_begin = g.y * band / bands;
+  const int y_end = g.y * (band + 1) / bands;
+  __global float* ring = rings + (size_t)band * (size_t)(3 * (steps - 1) * g.z) + g.w;
+  for (int t = y_begin - (steps - 1); t < y_end + steps - 1; ++t) {
+    for (int j = 0; j < steps; ++j) {
+      const int y = t - j;
+      const int reach = steps - 1 - j;  // the rows beyond the band that the later steps need
+      if (y < max(0, y_begin - reach) || y >= min(g.y, y_end + reach)) continue;
+      const int up = max(y - 1, 0);
+      const int down = min(y + 1, g.y - 1);
+      // Step j reads step j - 1's rows (`start` for the first step) and writes a ring row (the result
+      // for the last step).
+      __global const float* src_up = j == 0 ? start + pixel_offset(g, 0, up) : ring + (3 * (j - 1) + up % 3) * g.z;
+      __global const float* src = j == 0 ? start + pixel_offset(g, 0, y) : ring + (3 * (j - 1) + y % 3) * g.z;
+      __global const float* src_down =
+          j == 0 ? start + pixel_offset(g, 0, down) : ring + (3 * (j - 1) + down % 3) * g.z;
+      __global float* out = j == steps - 1 ? result + pixel_offset(g, 0, y) : ring + (3 * j + y % 3) * g.z;
+      __global const float* c_up = c + pixel_offset(g, 0, up);
+      __global const float* c_row = c + pixel_offset(g, 0, y);
+      __global const float* c_down = c + pixel_offset(g, 0, down);
+      const float half_tau = half_taus[first + j];
+      for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
+        fed_step_in_row(src_up, src, src_down, c_up, c_row, c_down, y > 0, y + 1 < g.y, out, x, g.x, half_tau);
+      }
+    }
   }
 }

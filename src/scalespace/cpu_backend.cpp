@@ -18,6 +18,7 @@
 #include "kazeslam/scalespace/stages.hpp"
 #include "scalespace/backends.hpp"
 #include "scalespace/cpu_kernels.hpp"
+#include "scalespace/fed_bands.hpp"
 #include "scalespace/stopwatch.hpp"
 
 namespace kazeslam::scalespace {
@@ -314,7 +315,7 @@ class CpuBackend final : public ScaleSpaceBackend {
     const int rows = start.rows;
     const int steps = static_cast<int>(taus.size());
     if (steps == 0) return start.copyTo(result);
-    const int bands = fed_bands(rows, steps, tbb::this_task_arena::max_concurrency());
+    const int bands = fed_band_count(rows, steps, tbb::this_task_arena::max_concurrency());
     const auto stride = static_cast<std::size_t>(cpu::aligned_row_stride(start.cols));
     tbb::parallel_for(0, bands, [&](int band) {
       ScratchStorage& storage = scratch_.local();
@@ -326,26 +327,6 @@ class CpuBackend final : public ScaleSpaceBackend {
       cpu::fed_band(plane(start), conductivities, taus.data(), steps, rows * band / bands, rows * (band + 1) / bands,
                     scratch, plane(result));
     });
-  }
-
-  // How many bands the FED of an image `rows` tall splits into on `threads` threads. Next to each
-  // neighbour, a band recomputes a triangle of its rows, (steps - 1) / 2 rows' worth over the steps, so
-  // its time is about (rows / bands + (steps - 1) / 2 per neighbour) times the rounds the threads need.
-  // The fewest bands with the least time: on 2 threads even the deep octaves' levels, 60 rows and 17 to
-  // 29 steps, run in 2 bands, though 40% of their rows are computed twice. The model is optimistic there
-  // (1.45x for 24 steps); measured in isolation, medians of 300 runs: 80x60 with 24 steps 1.1-1.2x,
-  // 160x120 with 10 steps 1.4x faster than one band.
-  static int fed_bands(int rows, int steps, int threads) {
-    const auto time = [&](int bands) {
-      const int rounds = (bands + threads - 1) / threads;
-      const int neighbours = std::min(bands - 1, 2);
-      return rounds * (static_cast<double>(rows) / bands + neighbours * (steps - 1) / 2.0);
-    };
-    int best = 1;
-    for (int bands : {threads, 2 * threads}) {
-      if (bands <= rows && time(bands) < time(best)) best = bands;
-    }
-    return best;
   }
 
   // An image whose rows have the FED's pads and alignment (cpu::aligned_row_stride), zero-filled.

@@ -25,6 +25,7 @@
 
 #include "kazeslam/scalespace/stages.hpp"
 #include "scalespace/backends.hpp"
+#include "scalespace/fed_bands.hpp"
 #include "scalespace/opencl_context.hpp"
 #include "scalespace/stopwatch.hpp"
 
@@ -243,6 +244,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           conductivity(make(program, "conductivity")),
           fed_step(make(program, "fed_step")),
           fed_steps_in_one_group(make(program, "fed_steps_in_one_group")),
+          fed_steps_in_bands(make(program, "fed_steps_in_bands")),
           hessian_first_derivatives(make(program, "hessian_first_derivatives")),
           hessian_determinant(make(program, "hessian_determinant")),
           find_candidates(make(program, "find_candidates")) {}
@@ -256,7 +258,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_step, fed_steps_in_one_group, hessian_first_derivatives, hessian_determinant, find_candidates;
+        fed_step, fed_steps_in_one_group, fed_steps_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
   };
 
   struct DeviceLevel {
@@ -267,6 +269,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     cl_uint candidate_first = 0;
     cl_uint candidate_capacity = 0;
     cl_int first_half_tau = 0;  // the level's FED steps in half_taus_
+    cl_int fed_bands = 0;  // on CPU devices, the bands of fed_steps_in_bands
     bool exact_halving = false;  // levels that start an octave: a 2x2 mean, or the taps in area_table_
     cl_int area_x_spans = 0;
     cl_int area_y_spans = 0;
@@ -352,10 +355,21 @@ class OpenClBackend final : public ScaleSpaceBackend {
     }
     candidates_ = buffer(sizeof(Candidate) * std::max<cl_uint>(candidate_total, 1), "candidates");
     std::vector<float> half_taus;
+    std::size_t ring_floats = 1;
     for (std::size_t i = 1; i < plan.level_count(); ++i) {
-      device_levels_[i].first_half_tau = static_cast<cl_int>(half_taus.size());
-      for (float tau : plan.fed_steps[i - 1]) half_taus.push_back(0.5f * tau);
+      DeviceLevel& d = device_levels_[i];
+      d.first_half_tau = static_cast<cl_int>(half_taus.size());
+      const std::vector<float>& taus = plan.fed_steps[i - 1];
+      for (float tau : taus) half_taus.push_back(0.5f * tau);
+      if (!device_->device().is_gpu() && !taus.empty()) {
+        const int steps = static_cast<int>(taus.size());
+        d.fed_bands = fed_band_count(d.layout.height, steps, static_cast<int>(device_->device().compute_units));
+        ring_floats = std::max(ring_floats, static_cast<std::size_t>(d.fed_bands) * 3 *
+                                                static_cast<std::size_t>(steps - 1) *
+                                                static_cast<std::size_t>(d.layout.pitch));
+      }
     }
+    if (!device_->device().is_gpu()) fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
     half_taus_ = half_taus.empty() ? opencl::Buffer() : upload_new(half_taus, "FED step sizes");
 
     area_table_ = area_table.empty() ? opencl::Buffer() : upload_new(area_table, "area resampling taps");
@@ -627,10 +641,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
              static_cast<std::size_t>(inner_width), static_cast<std::size_t>(inner_height));
   }
 
-  // The FED steps of one level from `start` into its evolved image, ping-ponging with fed_scratch_ so
-  // that the last step lands in the evolved image: one launch per step, or one for all the steps where
-  // one work-group covers the level in a few sweeps. (Steps in bands with halos, one launch per level,
-  // measured no faster on PoCL than a launch per step.)
+  // The FED steps of one level from `start` into its evolved image. On a CPU device, one launch of
+  // fed_steps_in_bands: a work-item per band, each a row wavefront in its core's cache. On a GPU, a
+  // launch per step, ping-ponging with fed_scratch_ so that the last step lands in the evolved image, or
+  // one launch for all the steps where one work-group covers the level in a few sweeps.
   void diffuse(const opencl::Buffer& start, const DeviceLevel& d, const std::vector<float>& taus) {
     const auto diffusion = &StageTimes::diffusion;
     if (taus.empty()) {
@@ -638,6 +652,15 @@ class OpenClBackend final : public ScaleSpaceBackend {
       check(clEnqueueCopyBuffer(queue_.get(), start.get(), d.evolved.get(), 0, 0, d.layout.bytes(), 0, nullptr, &event),
             "clEnqueueCopyBuffer(evolved image)");
       events_.push_back({diffusion, opencl::Event(event)});
+      return;
+    }
+    if (d.fed_bands > 0) {
+      const std::size_t bands = static_cast<std::size_t>(d.fed_bands);
+      const std::size_t one = 1;
+      enqueue(diffusion,
+              with_args(kernels_.fed_steps_in_bands, start, d.evolved, fed_rings_, conductivity_, d.layout.arg(),
+                        half_taus_, d.first_half_tau, static_cast<cl_int>(taus.size()), d.fed_bands),
+              1, &bands, &one);
       return;
     }
     const std::size_t group[2] = {row_group_width_, group_height_};
@@ -686,7 +709,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
   opencl::Buffer input_, tmp_, start_, fed_scratch_, conductivity_, derivatives_, contrast_smoothed_, magnitude_;
   opencl::Buffer column_max_, max_bits_, partial_histograms_, histogram_, contrast_buffer_;
   cl_int histogram_groups_ = 1;
-  opencl::Buffer counters_, candidates_, area_table_, half_taus_;
+  opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_;
   std::vector<DeviceLevel> device_levels_;
   std::vector<TimedEvent> events_;
 

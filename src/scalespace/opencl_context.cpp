@@ -280,7 +280,8 @@ void check(cl_int status, std::string_view what) {
 
 std::string DeviceInfo::describe() const {
   const char* kind = is_gpu() ? "GPU" : (type & CL_DEVICE_TYPE_CPU) != 0 ? "CPU" : "accelerator";
-  return name + " (" + platform_name + ", " + kind + ", device " + std::to_string(index) + ")";
+  return name + " (" + platform_name + ", " + kind + ", " + std::to_string(compute_units) + " compute units, device " +
+         std::to_string(index) + ")";
 }
 
 std::vector<DeviceInfo> list_devices() {

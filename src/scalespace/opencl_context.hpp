@@ -79,7 +79,7 @@ struct DeviceInfo {
   cl_uint compute_units = 1;
 
   bool is_gpu() const { return (type & CL_DEVICE_TYPE_GPU) != 0; }
-  // "NAME (PLATFORM, GPU, device INDEX)"
+  // "NAME (PLATFORM, GPU, UNITS compute units, device INDEX)"
   std::string describe() const;
 };
 

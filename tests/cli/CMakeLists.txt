@@ -43,6 +43,11 @@ add_test(NAME cli.detect.opencl COMMAND ${kazeslam_cli} detect ${graf1} --backen
 set_tests_properties(cli.detect.opencl PROPERTIES
   PASS_REGULAR_EXPRESSION "\"keypoints\":[1-9][0-9]*.*\"backend\":\"opencl\"|no OpenCL platform")
 
+add_test(NAME cli.detect.opencl_band_count_does_not_matter COMMAND ${CMAKE_COMMAND}
+  -DKAZESLAM=$<TARGET_FILE:kazeslam> -DIMAGE=${graf1} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/opencl_band_count
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_opencl_band_count.cmake)
+set_tests_properties(cli.detect.opencl_band_count_does_not_matter PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: no OpenCL platform")
+
 # Rendered motion blur along the real fr1_xyz trajectory, tracked to the end (issue: EKF MonoSLAM tests).
 set(fr1_xyz ${KAZESLAM_SHARED_DIR}/data/tum/groundtruth/fr1_xyz.txt)
 if(EXISTS ${fr1_xyz})
