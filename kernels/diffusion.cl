@@ -17,18 +17,30 @@ INLINE floatv conductivity_of(floatv gradient_squared, float k, int diffusivity)
   }
 }
 
-// c = g(|Scharr(smoothed)|^2 / k^2), with k the contrast factor of the image times 0.75 per octave,
-// multiplied once per octave as the reference does. The margins of `smoothed` hold its reflected border.
+// The contrast factor of an octave: the image's times 0.75 per octave, multiplied once per octave as the
+// reference does.
+INLINE float octave_contrast(__global const float* contrast, int octave) {
+  float k = *contrast;
+  for (int o = 0; o < octave; ++o) k *= 0.75f;
+  return k;
+}
+
+// c = g(|Scharr(smoothed)|^2 / k^2) of the vector at (x, y) into `out`. The margins of `smoothed` hold
+// its reflected border.
+INLINE void conductivity_at(__global const float* smoothed, layout_t g, int x, int y, float k, int diffusivity,
+                            __global float* out) {
+  floatv dx, dy;
+  scharr_at(smoothed, g, x, y, &dx, &dy);
+  store(conductivity_of(dx * dx + dy * dy, k, diffusivity), out);
+}
+
+// The conductivity image of a level.
 __kernel void conductivity(__global const float* smoothed, __global float* c, layout_t g,
                            __global const float* contrast, int octave, int diffusivity) {
   const int x = get_global_id(0) * VECTOR_WIDTH;
   const int y = get_global_id(1);
   if (x >= g.x || y >= g.y) return;
-  float k = *contrast;
-  for (int o = 0; o < octave; ++o) k *= 0.75f;
-  floatv dx, dy;
-  scharr_at(smoothed, g, x, y, &dx, &dy);
-  store(conductivity_of(dx * dx + dy * dy, k, diffusivity), c + pixel_offset(g, x, y));
+  conductivity_at(smoothed, g, x, y, octave_contrast(contrast, octave), diffusivity, c + pixel_offset(g, x, y));
 }
 
 // One explicit step (stages::fed_step) of the vector at column x of a row: L += tau/2 * sum over the 4
@@ -92,20 +104,33 @@ __kernel void fed_steps_in_one_group(__global const float* start, __global float
 // Every FED step of a level in one launch, for devices whose work-groups run as threads of a CPU: one
 // work-item per work-group (no barriers, which cost PoCL 5-10x), each computing the rows [y_begin, y_end)
 // = [height b / bands, height (b + 1) / bands) of band b as a row wavefront. Step j computes row y as
-// soon as step j - 1 has row y + 1, so each intermediate image lives in a ring of three rows that stays
-// in the core's cache (`rings`: 3 (steps - 1) rows of the level's pitch per band), and the level is read
-// once and written once instead of once per step. The rows beyond the band that its later steps need (one
-// fewer per step, a triangle) are computed again by the neighbouring band with the same instructions, so
-// the result does not depend on the band count. Steps and half_taus as in fed_steps_in_one_group.
+// soon as step j - 1 has row y + 1, so each intermediate image lives in a ring of three rows, and the
+// conductivities (the conductivity kernel's, from `smoothed`) are computed just ahead of the first step
+// into a ring of steps + 2 rows: everything stays in the core's cache, and the level's images are read
+// once and written once instead of once per step. `rings` holds 3 (steps - 1) + steps + 2 rows of the
+// level's pitch per band. The rows beyond the band that its later steps need (one fewer per step, a
+// triangle) are computed again by the neighbouring band with the same instructions, so the result does
+// not depend on the band count. Steps and half_taus as in fed_steps_in_one_group.
 __kernel void fed_steps_in_bands(__global const float* start, __global float* result, __global float* rings,
-                                 __global const float* c, layout_t g, __constant float* half_taus, int first,
-                                 int steps, int bands) {
+                                 __global const float* smoothed, layout_t g, __global const float* contrast,
+                                 int octave, int diffusivity, __constant float* half_taus, int first, int steps,
+                                 int bands) {
   const int band = get_global_id(0);
   if (band >= bands) return;
   const int y_begin = g.y * band / bands;
   const int y_end = g.y * (band + 1) / bands;
-  __global float* ring = rings + (size_t)band * (size_t)(3 * (steps - 1) * g.z) + g.w;
+  const int c_rows = steps + 2;
+  __global float* ring = rings + (size_t)band * (size_t)((3 * (steps - 1) + c_rows) * g.z) + g.w;
+  __global float* c_ring = ring + 3 * (steps - 1) * g.z;
+  const float k = octave_contrast(contrast, octave);
+  // The first step's rows reach steps - 1 beyond the band, its conductivities one more.
+  const int c_end = min(g.y, y_end + steps);
+  int c_next = max(0, y_begin - steps);
   for (int t = y_begin - (steps - 1); t < y_end + steps - 1; ++t) {
+    for (; c_next < min(t + 2, c_end); ++c_next) {
+      __global float* out = c_ring + (c_next % c_rows) * g.z;
+      for (int x = 0; x < g.x; x += VECTOR_WIDTH) conductivity_at(smoothed, g, x, c_next, k, diffusivity, out + x);
+    }
     for (int j = 0; j < steps; ++j) {
       const int y = t - j;
       const int reach = steps - 1 - j;  // the rows beyond the band that the later steps need
@@ -119,9 +144,9 @@ __kernel void fed_steps_in_bands(__global const float* start, __global float* re
       __global const float* src_down =
           j == 0 ? start + pixel_offset(g, 0, down) : ring + (3 * (j - 1) + down % 3) * g.z;
       __global float* out = j == steps - 1 ? result + pixel_offset(g, 0, y) : ring + (3 * j + y % 3) * g.z;
-      __global const float* c_up = c + pixel_offset(g, 0, up);
-      __global const float* c_row = c + pixel_offset(g, 0, y);
-      __global const float* c_down = c + pixel_offset(g, 0, down);
+      __global const float* c_up = c_ring + (up % c_rows) * g.z;
+      __global const float* c_row = c_ring + (y % c_rows) * g.z;
+      __global const float* c_down = c_ring + (down % c_rows) * g.z;
       const float half_tau = half_taus[first + j];
       for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
         fed_step_in_row(src_up, src, src_down, c_up, c_row, c_down, y > 0, y + 1 < g.y, out, x, g.x, half_tau);

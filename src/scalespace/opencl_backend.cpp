@@ -140,6 +140,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     vector_width_ = opencl::kernel_vector_width(device_->device());
     row_group_width_ = kRowGroupPixels / static_cast<std::size_t>(vector_width_);
     group_height_ = std::clamp<std::size_t>(device_->device().max_work_group_size / kGroupWidth, 1, 8);
+    fed_in_bands_ = !device_->device().is_gpu();
   }
 
   ~OpenClBackend() override {
@@ -269,7 +270,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     cl_uint candidate_first = 0;
     cl_uint candidate_capacity = 0;
     cl_int first_half_tau = 0;  // the level's FED steps in half_taus_
-    cl_int fed_bands = 0;  // on CPU devices, the bands of fed_steps_in_bands
+    cl_int fed_bands = 0;  // where fed_in_bands_, the bands of fed_steps_in_bands
     bool exact_halving = false;  // levels that start an octave: a 2x2 mean, or the taps in area_table_
     cl_int area_x_spans = 0;
     cl_int area_y_spans = 0;
@@ -310,8 +311,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
     input_ = buffer(full.bytes(), "input image");
     tmp_ = buffer(full.bytes(), "filter rows");
     start_ = buffer(full.bytes(), "octave start image");
-    fed_scratch_ = buffer(full.bytes(), "FED step image");
-    conductivity_ = buffer(full.bytes(), "conductivity");
+    if (!fed_in_bands_) {
+      fed_scratch_ = buffer(full.bytes(), "FED step image");
+      conductivity_ = buffer(full.bytes(), "conductivity");
+    }
     derivatives_ = buffer(2 * full.bytes(), "Hessian first derivatives");
     contrast_smoothed_ = buffer(full.bytes(), "contrast image");
     magnitude_ = buffer(full.bytes(), "gradient magnitude");
@@ -361,15 +364,15 @@ class OpenClBackend final : public ScaleSpaceBackend {
       d.first_half_tau = static_cast<cl_int>(half_taus.size());
       const std::vector<float>& taus = plan.fed_steps[i - 1];
       for (float tau : taus) half_taus.push_back(0.5f * tau);
-      if (!device_->device().is_gpu() && !taus.empty()) {
+      if (fed_in_bands_ && !taus.empty()) {
         const int steps = static_cast<int>(taus.size());
         d.fed_bands = fed_band_count(d.layout.height, steps, static_cast<int>(device_->device().compute_units));
-        ring_floats = std::max(ring_floats, static_cast<std::size_t>(d.fed_bands) * 3 *
-                                                static_cast<std::size_t>(steps - 1) *
+        const auto ring_rows = static_cast<std::size_t>(3 * (steps - 1) + steps + 2);
+        ring_floats = std::max(ring_floats, static_cast<std::size_t>(d.fed_bands) * ring_rows *
                                                 static_cast<std::size_t>(d.layout.pitch));
       }
     }
-    if (!device_->device().is_gpu()) fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
+    if (fed_in_bands_) fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
     half_taus_ = half_taus.empty() ? opencl::Buffer() : upload_new(half_taus, "FED step sizes");
 
     area_table_ = area_table.empty() ? opencl::Buffer() : upload_new(area_table, "area resampling taps");
@@ -427,7 +430,6 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
   // Every device command of one computation, in order, on the in-order queue.
   void enqueue_computation(const ScaleSpacePlan& plan, const cv::Mat1f& image) {
-    const DetectorOptions& o = plan.options;
     const ImageLayout& full = device_levels_[0].layout;
     upload(image, full);
     const cl_uint zero = 0;
@@ -462,11 +464,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
       gaussian(*start, d.smoothed, d.layout, unit_weights_, unit_radius_, &StageTimes::smoothing);
       extend_smoothed(plan, i);
       hessian(plan, i);
-      run_rows(&StageTimes::conductivity,
-               with_args(kernels_.conductivity, d.smoothed, conductivity_, d.layout.arg(), contrast_buffer_,
-                         static_cast<cl_int>(plan.levels[i].octave), diffusivity_code(o.diffusivity)),
-               d.layout);
-      diffuse(*start, d, plan.fed_steps[i - 1]);
+      diffuse(plan, i, *start);
     }
 
     cl_event read = nullptr;
@@ -641,11 +639,16 @@ class OpenClBackend final : public ScaleSpaceBackend {
              static_cast<std::size_t>(inner_width), static_cast<std::size_t>(inner_height));
   }
 
-  // The FED steps of one level from `start` into its evolved image. On a CPU device, one launch of
-  // fed_steps_in_bands: a work-item per band, each a row wavefront in its core's cache. On a GPU, a
-  // launch per step, ping-ponging with fed_scratch_ so that the last step lands in the evolved image, or
-  // one launch for all the steps where one work-group covers the level in a few sweeps.
-  void diffuse(const opencl::Buffer& start, const DeviceLevel& d, const std::vector<float>& taus) {
+  // The FED steps of level i from `start` into its evolved image. Where fed_in_bands_, one launch of
+  // fed_steps_in_bands, which computes the conductivities too: a work-item per band, each a row wavefront
+  // in its core's cache. Elsewhere the conductivity image, then a launch per step, ping-ponging with
+  // fed_scratch_ so that the last step lands in the evolved image, or one launch for all the steps where
+  // one work-group covers the level in a few sweeps.
+  void diffuse(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& start) {
+    const DeviceLevel& d = device_levels_[i];
+    const std::vector<float>& taus = plan.fed_steps[i - 1];
+    const auto octave = static_cast<cl_int>(plan.levels[i].octave);
+    const cl_int diffusivity = diffusivity_code(plan.options.diffusivity);
     const auto diffusion = &StageTimes::diffusion;
     if (taus.empty()) {
       cl_event event = nullptr;
@@ -654,15 +657,20 @@ class OpenClBackend final : public ScaleSpaceBackend {
       events_.push_back({diffusion, opencl::Event(event)});
       return;
     }
-    if (d.fed_bands > 0) {
+    if (fed_in_bands_) {
       const std::size_t bands = static_cast<std::size_t>(d.fed_bands);
       const std::size_t one = 1;
       enqueue(diffusion,
-              with_args(kernels_.fed_steps_in_bands, start, d.evolved, fed_rings_, conductivity_, d.layout.arg(),
-                        half_taus_, d.first_half_tau, static_cast<cl_int>(taus.size()), d.fed_bands),
+              with_args(kernels_.fed_steps_in_bands, start, d.evolved, fed_rings_, d.smoothed, d.layout.arg(),
+                        contrast_buffer_, octave, diffusivity, half_taus_, d.first_half_tau,
+                        static_cast<cl_int>(taus.size()), d.fed_bands),
               1, &bands, &one);
       return;
     }
+    run_rows(&StageTimes::conductivity,
+             with_args(kernels_.conductivity, d.smoothed, conductivity_, d.layout.arg(), contrast_buffer_, octave,
+                       diffusivity),
+             d.layout);
     const std::size_t group[2] = {row_group_width_, group_height_};
     const std::size_t group_pixels = group[0] * group[1] * static_cast<std::size_t>(vector_width_);
     if (static_cast<std::size_t>(d.layout.width) * static_cast<std::size_t>(d.layout.height) <=
@@ -701,6 +709,9 @@ class OpenClBackend final : public ScaleSpaceBackend {
   int vector_width_ = 4;
   std::size_t row_group_width_ = 32;
   std::size_t group_height_ = 8;
+  // The FED in bands of rows, one work-item each (fed_steps_in_bands), on devices whose work-items are
+  // threads of a CPU; a GPU runs a launch per step over the whole level.
+  bool fed_in_bands_ = false;
 
   std::optional<ScaleSpacePlan> prepared_;
   opencl::Buffer base_weights_, unit_weights_;

@@ -118,7 +118,12 @@ TEST(OpenClBackend, StageTimesComeFromTheDevice) {
   const StageTimes& t = detector.last_times();
   EXPECT_GT(t.contrast, 0.0);
   EXPECT_GT(t.smoothing, 0.0);
-  EXPECT_GT(t.conductivity, 0.0);
+  // On CPU devices the FED's bands compute the conductivities, which count as diffusion.
+  if (opencl::select_device("").is_gpu()) {
+    EXPECT_GT(t.conductivity, 0.0);
+  } else {
+    EXPECT_EQ(t.conductivity, 0.0);
+  }
   EXPECT_GT(t.diffusion, 0.0);
   EXPECT_GT(t.hessian, 0.0);
   EXPECT_GT(t.candidates, 0.0);

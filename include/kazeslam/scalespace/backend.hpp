@@ -38,8 +38,9 @@ struct Candidate {
 struct StageTimes {
   double contrast = 0;      // contrast factor k
   double smoothing = 0;     // Gaussian of each level and octave halving
-  double conductivity = 0;  // Scharr gradients and g(|grad|)
-  double diffusion = 0;     // FED steps
+  double conductivity = 0;  // Scharr gradients and g(|grad|), where a pass of their own computes them
+  double diffusion = 0;     // FED steps (with the conductivities where the FED's sweep computes them: the
+                            // cpu backend, the opencl backend on CPU devices)
   double hessian = 0;       // determinant of the Hessian
   double candidates = 0;    // thresholded 3x3 maxima
   double selection = 0;     // suppression across levels and sub-pixel refinement
