@@ -99,16 +99,31 @@ INLINE floatv load_row(__global const float* row, int first, int width, int bord
   return load(lanes);
 }
 
-// Fills the first `reach` columns of the margins on both sides of each row (work-item y: row y) with
-// the pixels the border rule maps them to.
+// Fills the first `reach` columns of the margins on both sides of a row `width` pixels wide with the
+// pixels the border rule maps them to.
+INLINE void extend_row(__global float* row, int width, int border, int reach) {
+  for (int p = 0; p < reach; p += VECTOR_WIDTH) {
+    store(load_row(row, -p - VECTOR_WIDTH, width, border, reach), row - p - VECTOR_WIDTH);
+    store_unaligned(load_row(row, width + p, width, border, reach), row + width + p);
+  }
+}
+
+// extend_row on each row of an image (work-item y: row y).
 __kernel void extend_rows(__global float* image, layout_t g, int border, int reach) {
   const int y = get_global_id(0);
   if (y >= g.y) return;
-  __global float* row = image + pixel_offset(g, 0, y);
-  for (int p = 0; p < reach; p += VECTOR_WIDTH) {
-    store(load_row(row, -p - VECTOR_WIDTH, g.x, border, reach), row - p - VECTOR_WIDTH);
-    store_unaligned(load_row(row, g.x + p, g.x, border, reach), row + g.x + p);
-  }
+  extend_row(image + pixel_offset(g, 0, y), g.x, border, reach);
+}
+
+// The rows [height b / bands, height (b + 1) / bands) of band b = get_global_id(0), for the kernels that
+// run a work-item per band of rows on devices whose work-groups are threads of a CPU; false for the
+// work-items beyond the bands.
+INLINE bool band_rows(int height, int bands, int* y_begin, int* y_end) {
+  const int band = get_global_id(0);
+  if (band >= bands) return false;
+  *y_begin = height * band / bands;
+  *y_end = height * (band + 1) / bands;
+  return true;
 }
 
 // The unnormalised 3x3 Scharr derivatives (weights 3, 10, 3) of the lanes at (x, y), Reflect101

@@ -102,12 +102,12 @@ __kernel void fed_steps_in_one_group(__global const float* start, __global float
 }
 
 // Every FED step of a level in one launch, for devices whose work-groups run as threads of a CPU: one
-// work-item per work-group (no barriers, which cost PoCL 5-10x), each computing the rows [y_begin, y_end)
-// = [height b / bands, height (b + 1) / bands) of band b as a row wavefront. Step j computes row y as
-// soon as step j - 1 has row y + 1, so each intermediate image lives in a ring of three rows, and the
-// conductivities (the conductivity kernel's, from `smoothed`) are computed just ahead of the first step
-// into a ring of steps + 2 rows: everything stays in the core's cache, and the level's images are read
-// once and written once instead of once per step. `rings` holds 3 (steps - 1) + steps + 2 rows of the
+// work-item per work-group (no barriers, which cost PoCL 5-10x), each computing the rows of its band
+// (band_rows) as a row wavefront. Step j computes row y as soon as step j - 1 has row y + 1, so each
+// intermediate image lives in a ring of three rows, and the conductivities (the conductivity kernel's,
+// from `smoothed`) are computed just ahead of the first step into a ring of steps + 2 rows: everything
+// stays in the core's cache, and the level's images are read once and written once instead of once per
+// step. `rings` holds 3 (steps - 1) + steps + 2 rows of the
 // level's pitch per band. The rows beyond the band that its later steps need (one fewer per step, a
 // triangle) are computed again by the neighbouring band with the same instructions, so the result does
 // not depend on the band count. Steps and half_taus as in fed_steps_in_one_group.
@@ -115,12 +115,10 @@ __kernel void fed_steps_in_bands(__global const float* start, __global float* re
                                  __global const float* smoothed, layout_t g, __global const float* contrast,
                                  int octave, int diffusivity, __constant float* half_taus, int first, int steps,
                                  int bands) {
-  const int band = get_global_id(0);
-  if (band >= bands) return;
-  const int y_begin = g.y * band / bands;
-  const int y_end = g.y * (band + 1) / bands;
+  int y_begin, y_end;
+  if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
   const int c_rows = steps + 2;
-  __global float* ring = rings + (size_t)band * (size_t)((3 * (steps - 1) + c_rows) * g.z) + g.w;
+  __global float* ring = rings + get_global_id(0) * (size_t)((3 * (steps - 1) + c_rows) * g.z) + g.w;
   __global float* c_ring = ring + 3 * (steps - 1) * g.z;
   const float k = octave_contrast(contrast, octave);
   // The first step's rows reach steps - 1 beyond the band, its conductivities one more.

@@ -1,29 +1,57 @@
 // Separable Gaussian filters (replicate border) and area resampling.
 
-// The vertical pass of a separable filter with the 2 radius + 1 taps `weights`, replicate border.
-// stages::separable_filter runs the horizontal taps first; the order changes only the rounding.
+// The vertical pass of a separable filter with the 2 radius + 1 taps `weights` at the vector (x, y),
+// replicate border. stages::separable_filter runs the horizontal taps first; the order changes only the
+// rounding.
+INLINE floatv vertical_taps(__global const float* src, layout_t g, int x, int y, __constant float* weights,
+                            int radius) {
+  floatv sum = 0.0f;
+  for (int i = -radius; i <= radius; ++i) {
+    sum += weights[i + radius] * load(src + pixel_offset(g, x, replicate_index(y + i, g.y)));
+  }
+  return sum;
+}
+
+// The horizontal pass at the vector `centre`, whose row's margins hold its replicated border.
+INLINE floatv horizontal_taps(__global const float* centre, __constant float* weights, int radius) {
+  floatv sum = 0.0f;
+  for (int i = -radius; i <= radius; ++i) sum += weights[i + radius] * load(centre + i);
+  return sum;
+}
+
 __kernel void gaussian_columns(__global const float* src, __global float* dst, layout_t g,
                                __constant float* weights, int radius) {
   const int x = get_global_id(0) * VECTOR_WIDTH;
   const int y = get_global_id(1);
   if (x >= g.x || y >= g.y) return;
-  floatv sum = 0.0f;
-  for (int i = -radius; i <= radius; ++i) {
-    sum += weights[i + radius] * load(src + pixel_offset(g, x, replicate_index(y + i, g.y)));
-  }
-  store(sum, dst + pixel_offset(g, x, y));
+  store(vertical_taps(src, g, x, y, weights, radius), dst + pixel_offset(g, x, y));
 }
 
-// The horizontal pass; the margins of `src` hold its replicated border.
 __kernel void gaussian_rows(__global const float* src, __global float* dst, layout_t g, __constant float* weights,
                             int radius) {
   const int x = get_global_id(0) * VECTOR_WIDTH;
   const int y = get_global_id(1);
   if (x >= g.x || y >= g.y) return;
-  __global const float* centre = src + pixel_offset(g, x, y);
-  floatv sum = 0.0f;
-  for (int i = -radius; i <= radius; ++i) sum += weights[i + radius] * load(centre + i);
-  store(sum, dst + pixel_offset(g, x, y));
+  store(horizontal_taps(src + pixel_offset(g, x, y), weights, radius), dst + pixel_offset(g, x, y));
+}
+
+// The whole Gaussian in one launch for devices whose work-groups run as threads of a CPU, a work-item
+// per band of rows (band_rows): each row's vertical pass goes into the band's row of `rows` (the image's
+// pitch), whose margins the work-item replicates, and its horizontal pass into dst, whose margins it then
+// fills by `border` as far as `reach` (none for 0). The vertical pass stays in the core's cache instead
+// of making an image, and no extend_rows launches are needed.
+__kernel void gaussian_in_bands(__global const float* src, __global float* dst, __global float* rows, layout_t g,
+                                __constant float* weights, int radius, int bands, int border, int reach) {
+  int y_begin, y_end;
+  if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
+  __global float* vertical = rows + (size_t)get_global_id(0) * g.z + g.w;
+  for (int y = y_begin; y < y_end; ++y) {
+    for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(vertical_taps(src, g, x, y, weights, radius), vertical + x);
+    extend_row(vertical, g.x, BORDER_REPLICATE, radius);
+    __global float* out = dst + pixel_offset(g, 0, y);
+    for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(horizontal_taps(vertical + x, weights, radius), out + x);
+    extend_row(out, g.x, border, reach);
+  }
 }
 
 // Area resampling when both sizes halve exactly: the 2x2 mean, summed as stages::area_resize sums its

@@ -140,7 +140,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     vector_width_ = opencl::kernel_vector_width(device_->device());
     row_group_width_ = kRowGroupPixels / static_cast<std::size_t>(vector_width_);
     group_height_ = std::clamp<std::size_t>(device_->device().max_work_group_size / kGroupWidth, 1, 8);
-    fed_in_bands_ = !device_->device().is_gpu();
+    in_bands_ = !device_->device().is_gpu();
   }
 
   ~OpenClBackend() override {
@@ -228,6 +228,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
   // (32 puts the two deepest octaves of a 640x480 image there: 8 launches instead of 134.)
   static constexpr std::size_t kOneGroupFedSweeps = 32;
   static constexpr std::size_t kGroupItems1d = 64;
+  static constexpr std::size_t kBandsPerComputeUnit = 4;
 
   struct Kernels {
     explicit Kernels(cl_program program)
@@ -246,6 +247,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           fed_step(make(program, "fed_step")),
           fed_steps_in_one_group(make(program, "fed_steps_in_one_group")),
           fed_steps_in_bands(make(program, "fed_steps_in_bands")),
+          gaussian_in_bands(make(program, "gaussian_in_bands")),
           hessian_first_derivatives(make(program, "hessian_first_derivatives")),
           hessian_determinant(make(program, "hessian_determinant")),
           find_candidates(make(program, "find_candidates")) {}
@@ -259,7 +261,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_step, fed_steps_in_one_group, fed_steps_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
+        fed_step, fed_steps_in_one_group, fed_steps_in_bands, gaussian_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
   };
 
   struct DeviceLevel {
@@ -270,7 +272,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     cl_uint candidate_first = 0;
     cl_uint candidate_capacity = 0;
     cl_int first_half_tau = 0;  // the level's FED steps in half_taus_
-    cl_int fed_bands = 0;  // where fed_in_bands_, the bands of fed_steps_in_bands
+    cl_int fed_bands = 0;  // where in_bands_, the bands of fed_steps_in_bands
     bool exact_halving = false;  // levels that start an octave: a 2x2 mean, or the taps in area_table_
     cl_int area_x_spans = 0;
     cl_int area_y_spans = 0;
@@ -309,9 +311,12 @@ class OpenClBackend final : public ScaleSpaceBackend {
     unit_radius_ = static_cast<cl_int>(unit.size() / 2);
 
     input_ = buffer(full.bytes(), "input image");
-    tmp_ = buffer(full.bytes(), "filter rows");
     start_ = buffer(full.bytes(), "octave start image");
-    if (!fed_in_bands_) {
+    if (in_bands_) {
+      band_rows_ = buffer(sizeof(float) * static_cast<std::size_t>(full.pitch) *
+                              static_cast<std::size_t>(row_band_count(full)), "filter rows of the bands");
+    } else {
+      tmp_ = buffer(full.bytes(), "filter rows");
       fed_scratch_ = buffer(full.bytes(), "FED step image");
       conductivity_ = buffer(full.bytes(), "conductivity");
     }
@@ -364,7 +369,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
       d.first_half_tau = static_cast<cl_int>(half_taus.size());
       const std::vector<float>& taus = plan.fed_steps[i - 1];
       for (float tau : taus) half_taus.push_back(0.5f * tau);
-      if (fed_in_bands_ && !taus.empty()) {
+      if (in_bands_ && !taus.empty()) {
         const int steps = static_cast<int>(taus.size());
         d.fed_bands = fed_band_count(d.layout.height, steps, static_cast<int>(device_->device().compute_units));
         const auto ring_rows = static_cast<std::size_t>(3 * (steps - 1) + steps + 2);
@@ -372,7 +377,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
                                                 static_cast<std::size_t>(d.layout.pitch));
       }
     }
-    if (fed_in_bands_) fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
+    if (in_bands_) fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
     half_taus_ = half_taus.empty() ? opencl::Buffer() : upload_new(half_taus, "FED step sizes");
 
     area_table_ = area_table.empty() ? opencl::Buffer() : upload_new(area_table, "area resampling taps");
@@ -440,8 +445,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     events_.push_back({&StageTimes::candidates, opencl::Event(fill)});
 
     // Level 0: the Gaussian of the input; its evolved image is its smoothed one.
-    gaussian(input_, device_levels_[0].smoothed, full, base_weights_, base_radius_, &StageTimes::smoothing);
-    extend_smoothed(plan, 0);
+    smooth_level(plan, 0, input_, base_weights_, base_radius_);
     hessian(plan, 0);
     enqueue_contrast_factor(plan);
 
@@ -461,8 +465,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
         }
         start = &start_;
       }
-      gaussian(*start, d.smoothed, d.layout, unit_weights_, unit_radius_, &StageTimes::smoothing);
-      extend_smoothed(plan, i);
+      smooth_level(plan, i, *start, unit_weights_, unit_radius_);
       hessian(plan, i);
       diffuse(plan, i, *start);
     }
@@ -546,6 +549,21 @@ class OpenClBackend final : public ScaleSpaceBackend {
     enqueue(stage, kernel, 1, &global, &local);
   }
 
+  // Launches a kernel that runs a work-item per band of rows, one work-item per work-group.
+  void run_bands(double StageTimes::*stage, cl_kernel kernel, cl_int bands) {
+    const std::size_t global = static_cast<std::size_t>(bands);
+    const std::size_t one = 1;
+    enqueue(stage, kernel, 1, &global, &one);
+  }
+
+  // Bands of rows for the band kernels other than the FED's, which recompute nothing at the bands'
+  // edges: kBandsPerComputeUnit per compute unit, so that a core that started late still finds work,
+  // at most one per row.
+  cl_int row_band_count(const ImageLayout& layout) const {
+    return static_cast<cl_int>(std::min<std::size_t>(static_cast<std::size_t>(layout.height),
+                                                     kBandsPerComputeUnit * device_->device().compute_units));
+  }
+
   void enqueue(double StageTimes::*stage, cl_kernel kernel, cl_uint dimensions, const std::size_t* global,
                const std::size_t* local) {
     cl_event event = nullptr;
@@ -555,13 +573,23 @@ class OpenClBackend final : public ScaleSpaceBackend {
     events_.push_back({stage, opencl::Event(event)});
   }
 
-  // dst = Gaussian of src (replicate border): the vertical pass into tmp_, its margins replicated, then
-  // the horizontal pass.
+  // dst = Gaussian of src (replicate border), dst's margins then filled by `border` as far as `reach`
+  // (none for 0). Where the work runs in bands, one launch of gaussian_in_bands; elsewhere the vertical
+  // pass into tmp_, its margins replicated, the horizontal pass, and dst's margins.
   void gaussian(const opencl::Buffer& src, const opencl::Buffer& dst, const ImageLayout& layout,
-                const opencl::Buffer& weights, cl_int radius, double StageTimes::*stage) {
+                const opencl::Buffer& weights, cl_int radius, double StageTimes::*stage, cl_int border, cl_int reach) {
+    if (in_bands_) {
+      const cl_int bands = row_band_count(layout);
+      run_bands(stage,
+                with_args(kernels_.gaussian_in_bands, src, dst, band_rows_, layout.arg(), weights, radius, bands,
+                          border, reach),
+                bands);
+      return;
+    }
     run_rows(stage, with_args(kernels_.gaussian_columns, src, tmp_, layout.arg(), weights, radius), layout);
     extend(tmp_, layout, kBorderReplicate, radius, stage);
     run_rows(stage, with_args(kernels_.gaussian_rows, tmp_, dst, layout.arg(), weights, radius), layout);
+    if (reach > 0) extend(dst, layout, border, reach, stage);
   }
 
   // Fills the margins of `image` by the border rule as far as `reach` columns.
@@ -571,19 +599,20 @@ class OpenClBackend final : public ScaleSpaceBackend {
            static_cast<std::size_t>(layout.height));
   }
 
-  // Scharr (reach 1) and the Hessian derivatives (reach s) read a level's smoothed image across its
-  // left and right borders with Reflect101.
-  void extend_smoothed(const ScaleSpacePlan& plan, std::size_t i) {
+  // The smoothed image of level i from `src`, with the margins that Scharr (reach 1) and the Hessian
+  // derivatives (reach s) read across its left and right borders (Reflect101).
+  void smooth_level(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& src,
+                    const opencl::Buffer& weights, cl_int radius) {
     const DeviceLevel& d = device_levels_[i];
-    extend(d.smoothed, d.layout, kBorderReflect101, std::max(1, plan.levels[i].derivative_radius),
-           &StageTimes::smoothing);
+    gaussian(src, d.smoothed, d.layout, weights, radius, &StageTimes::smoothing, kBorderReflect101,
+             std::max(1, plan.levels[i].derivative_radius));
   }
 
   void enqueue_contrast_factor(const ScaleSpacePlan& plan) {
     const DetectorOptions& o = plan.options;
     const ImageLayout& full = device_levels_[0].layout;
     const auto contrast = &StageTimes::contrast;
-    gaussian(input_, contrast_smoothed_, full, unit_weights_, unit_radius_, contrast);
+    gaussian(input_, contrast_smoothed_, full, unit_weights_, unit_radius_, contrast, kBorderReplicate, 0);
     run_rows(contrast, with_args(kernels_.gradient_magnitude, contrast_smoothed_, magnitude_, full.arg()), full);
     const std::size_t column_vectors = column_max_count(full);
     run_1d(contrast, with_args(kernels_.column_maxima, magnitude_, full.arg(), column_max_), column_vectors);
@@ -639,7 +668,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
              static_cast<std::size_t>(inner_width), static_cast<std::size_t>(inner_height));
   }
 
-  // The FED steps of level i from `start` into its evolved image. Where fed_in_bands_, one launch of
+  // The FED steps of level i from `start` into its evolved image. Where in_bands_, one launch of
   // fed_steps_in_bands, which computes the conductivities too: a work-item per band, each a row wavefront
   // in its core's cache. Elsewhere the conductivity image, then a launch per step, ping-ponging with
   // fed_scratch_ so that the last step lands in the evolved image, or one launch for all the steps where
@@ -657,14 +686,12 @@ class OpenClBackend final : public ScaleSpaceBackend {
       events_.push_back({diffusion, opencl::Event(event)});
       return;
     }
-    if (fed_in_bands_) {
-      const std::size_t bands = static_cast<std::size_t>(d.fed_bands);
-      const std::size_t one = 1;
-      enqueue(diffusion,
-              with_args(kernels_.fed_steps_in_bands, start, d.evolved, fed_rings_, d.smoothed, d.layout.arg(),
-                        contrast_buffer_, octave, diffusivity, half_taus_, d.first_half_tau,
-                        static_cast<cl_int>(taus.size()), d.fed_bands),
-              1, &bands, &one);
+    if (in_bands_) {
+      run_bands(diffusion,
+                with_args(kernels_.fed_steps_in_bands, start, d.evolved, fed_rings_, d.smoothed, d.layout.arg(),
+                          contrast_buffer_, octave, diffusivity, half_taus_, d.first_half_tau,
+                          static_cast<cl_int>(taus.size()), d.fed_bands),
+                d.fed_bands);
       return;
     }
     run_rows(&StageTimes::conductivity,
@@ -709,15 +736,16 @@ class OpenClBackend final : public ScaleSpaceBackend {
   int vector_width_ = 4;
   std::size_t row_group_width_ = 32;
   std::size_t group_height_ = 8;
-  // The FED in bands of rows, one work-item each (fed_steps_in_bands), on devices whose work-items are
-  // threads of a CPU; a GPU runs a launch per step over the whole level.
-  bool fed_in_bands_ = false;
+  // Whether the FED and the Gaussians run a work-item per band of rows (fed_steps_in_bands,
+  // gaussian_in_bands), each band's passes in its core's cache: on devices whose work-groups are threads
+  // of a CPU. A GPU runs a launch per pass over the whole image, a vector per work-item.
+  bool in_bands_ = false;
 
   std::optional<ScaleSpacePlan> prepared_;
   opencl::Buffer base_weights_, unit_weights_;
   cl_int base_radius_ = 0;
   cl_int unit_radius_ = 0;
-  opencl::Buffer input_, tmp_, start_, fed_scratch_, conductivity_, derivatives_, contrast_smoothed_, magnitude_;
+  opencl::Buffer input_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, derivatives_, contrast_smoothed_, magnitude_;
   opencl::Buffer column_max_, max_bits_, partial_histograms_, histogram_, contrast_buffer_;
   cl_int histogram_groups_ = 1;
   opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_;
