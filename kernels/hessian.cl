@@ -3,7 +3,8 @@
 // (-1, +1) at (-s, +s), the weights of stages::derivative_smoothing_kernel. Each kernel below applies a
 // 2-D separable kernel directly, horizontal taps first and in the reference's order; the zero taps of
 // the reference add exact zeros. The margins of the inputs hold their reflected borders; `up`, `row` and
-// `down` point to the work-item's pixels of the rows y - s, y, y + s.
+// `down` point to the rows y - s, y, y + s (reflected at the borders): to the vector's pixels in dx_at,
+// smoothing_at and dy_at, to pixel 0 of the rows elsewhere.
 
 // Horizontal difference, then vertical smoothing: Dx. Horizontal smoothing, then vertical difference: Dy.
 INLINE floatv dx_at(__global const float* up, __global const float* row, __global const float* down, int s, float edge,
@@ -20,24 +21,38 @@ INLINE floatv dy_at(__global const float* up, __global const float* down, int s,
   return smoothing_at(down, s, edge, centre) - smoothing_at(up, s, edge, centre);
 }
 
-// Lx = Dx(L) into rows [0, height) of `derivatives`, Ly = Dy(L) into rows [height, 2 height), so that
-// one extend_rows fills the margins of both.
+// Lx = Dx(L) and Ly = Dy(L) at the vector x of the rows up, row and down of L.
+INLINE void first_derivatives_at(__global const float* up, __global const float* row, __global const float* down,
+                                 int x, int s, float edge, float centre, __global float* lx, __global float* ly) {
+  store(dx_at(up + x, row + x, down + x, s, edge, centre), lx + x);
+  store(dy_at(up + x, down + x, s, edge, centre), ly + x);
+}
+
+// det = (Lxx Lyy - Lxy^2) scale with Lxx = Dx(Lx), Lxy = Dy(Lx), Lyy = Dy(Ly), scale = s^4, at the vector
+// x of the rows of Lx and Ly.
+INLINE floatv determinant_at(__global const float* lx_up, __global const float* lx_row, __global const float* lx_down,
+                             __global const float* ly_up, __global const float* ly_down, int x, int s, float edge,
+                             float centre, float scale) {
+  const floatv lxx = dx_at(lx_up + x, lx_row + x, lx_down + x, s, edge, centre);
+  const floatv lxy = dy_at(lx_up + x, lx_down + x, s, edge, centre);
+  const floatv lyy = dy_at(ly_up + x, ly_down + x, s, edge, centre);
+  return (lxx * lyy - lxy * lxy) * scale;
+}
+
+// Lx into rows [0, height) of `derivatives`, Ly into rows [height, 2 height), so that one extend_rows
+// fills the margins of both.
 __kernel void hessian_first_derivatives(__global const float* smoothed, __global float* derivatives, layout_t g,
                                         int s, float edge, float centre) {
   const int x = get_global_id(0) * VECTOR_WIDTH;
   const int y = get_global_id(1);
   if (x >= g.x || y >= g.y) return;
-  __global float* lx = derivatives;
-  __global float* ly = derivatives + g.y * g.z;
-  __global const float* up = smoothed + pixel_offset(g, x, reflect101_index(y - s, g.y));
-  __global const float* row = smoothed + pixel_offset(g, x, y);
-  __global const float* down = smoothed + pixel_offset(g, x, reflect101_index(y + s, g.y));
-  const int i = pixel_offset(g, x, y);
-  store(dx_at(up, row, down, s, edge, centre), lx + i);
-  store(dy_at(up, down, s, edge, centre), ly + i);
+  const int row = pixel_offset(g, 0, y);
+  first_derivatives_at(smoothed + pixel_offset(g, 0, reflect101_index(y - s, g.y)), smoothed + row,
+                       smoothed + pixel_offset(g, 0, reflect101_index(y + s, g.y)), x, s, edge, centre,
+                       derivatives + row, derivatives + g.y * g.z + row);
 }
 
-// det = (Lxx Lyy - Lxy^2) scale with Lxx = Dx(Lx), Lxy = Dy(Lx), Lyy = Dy(Ly), scale = s^4.
+// The response from the derivatives of hessian_first_derivatives, their margins filled.
 __kernel void hessian_determinant(__global const float* derivatives, __global float* response, layout_t g, int s,
                                   float edge, float centre, float scale) {
   const int x = get_global_id(0) * VECTOR_WIDTH;
@@ -45,11 +60,44 @@ __kernel void hessian_determinant(__global const float* derivatives, __global fl
   if (x >= g.x || y >= g.y) return;
   __global const float* lx = derivatives;
   __global const float* ly = derivatives + g.y * g.z;
-  const int up = pixel_offset(g, x, reflect101_index(y - s, g.y));
-  const int i = pixel_offset(g, x, y);
-  const int down = pixel_offset(g, x, reflect101_index(y + s, g.y));
-  const floatv lxx = dx_at(lx + up, lx + i, lx + down, s, edge, centre);
-  const floatv lxy = dy_at(lx + up, lx + down, s, edge, centre);
-  const floatv lyy = dy_at(ly + up, ly + down, s, edge, centre);
-  store((lxx * lyy - lxy * lxy) * scale, response + i);
+  const int up = pixel_offset(g, 0, reflect101_index(y - s, g.y));
+  const int row = pixel_offset(g, 0, y);
+  const int down = pixel_offset(g, 0, reflect101_index(y + s, g.y));
+  store(determinant_at(lx + up, lx + row, lx + down, ly + up, ly + down, x, s, edge, centre, scale),
+        response + row + x);
+}
+
+// The whole response in one launch for devices whose work-groups run as threads of a CPU, a work-item
+// per band of rows (band_rows). The rows of Lx and Ly live in rings of 2 s + 1 rows each (`rings`: two
+// such rings of the level's pitch per band), computed just ahead of the response rows that read them,
+// their margins filled by the work-item: they stay in the core's cache. Every row a response row reads,
+// reflected or not, lies within s rows of it, so the ring holds them all. A band computes the derivative
+// rows up to s beyond its own again, with the same instructions as its neighbour.
+__kernel void hessian_in_bands(__global const float* smoothed, __global float* response, __global float* rings,
+                               layout_t g, int s, float edge, float centre, float scale, int bands) {
+  int y_begin, y_end;
+  if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
+  const int ring_rows = 2 * s + 1;
+  __global float* lx = rings + get_global_id(0) * (size_t)(2 * ring_rows * g.z) + g.w;
+  __global float* ly = lx + ring_rows * g.z;
+  int next = max(0, y_begin - s);  // the next derivative row to compute
+  for (int y = y_begin; y < y_end; ++y) {
+    for (; next <= min(g.y - 1, y + s); ++next) {
+      __global const float* row = smoothed + pixel_offset(g, 0, next);
+      __global const float* up = smoothed + pixel_offset(g, 0, reflect101_index(next - s, g.y));
+      __global const float* down = smoothed + pixel_offset(g, 0, reflect101_index(next + s, g.y));
+      __global float* lx_row = lx + (next % ring_rows) * g.z;
+      __global float* ly_row = ly + (next % ring_rows) * g.z;
+      for (int x = 0; x < g.x; x += VECTOR_WIDTH) first_derivatives_at(up, row, down, x, s, edge, centre, lx_row, ly_row);
+      extend_row(lx_row, g.x, BORDER_REFLECT101, s);
+      extend_row(ly_row, g.x, BORDER_REFLECT101, s);
+    }
+    const int up = (reflect101_index(y - s, g.y) % ring_rows) * g.z;
+    const int row = (y % ring_rows) * g.z;
+    const int down = (reflect101_index(y + s, g.y) % ring_rows) * g.z;
+    __global float* out = response + pixel_offset(g, 0, y);
+    for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
+      store(determinant_at(lx + up, lx + row, lx + down, ly + up, ly + down, x, s, edge, centre, scale), out + x);
+    }
+  }
 }

@@ -18,7 +18,7 @@
 #include "kazeslam/scalespace/stages.hpp"
 #include "scalespace/backends.hpp"
 #include "scalespace/cpu_kernels.hpp"
-#include "scalespace/fed_bands.hpp"
+#include "scalespace/band_count.hpp"
 #include "scalespace/stopwatch.hpp"
 
 namespace kazeslam::scalespace {

@@ -25,7 +25,7 @@
 
 #include "kazeslam/scalespace/stages.hpp"
 #include "scalespace/backends.hpp"
-#include "scalespace/fed_bands.hpp"
+#include "scalespace/band_count.hpp"
 #include "scalespace/opencl_context.hpp"
 #include "scalespace/stopwatch.hpp"
 
@@ -248,6 +248,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           fed_steps_in_one_group(make(program, "fed_steps_in_one_group")),
           fed_steps_in_bands(make(program, "fed_steps_in_bands")),
           gaussian_in_bands(make(program, "gaussian_in_bands")),
+          hessian_in_bands(make(program, "hessian_in_bands")),
           hessian_first_derivatives(make(program, "hessian_first_derivatives")),
           hessian_determinant(make(program, "hessian_determinant")),
           find_candidates(make(program, "find_candidates")) {}
@@ -261,7 +262,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_step, fed_steps_in_one_group, fed_steps_in_bands, gaussian_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
+        fed_step, fed_steps_in_one_group, fed_steps_in_bands, gaussian_in_bands, hessian_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
   };
 
   struct DeviceLevel {
@@ -272,7 +273,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     cl_uint candidate_first = 0;
     cl_uint candidate_capacity = 0;
     cl_int first_half_tau = 0;  // the level's FED steps in half_taus_
-    cl_int fed_bands = 0;  // where in_bands_, the bands of fed_steps_in_bands
+    cl_int fed_bands = 0;  // where in_bands_, the bands of fed_steps_in_bands and hessian_in_bands
+    cl_int hessian_bands = 0;
     bool exact_halving = false;  // levels that start an octave: a 2x2 mean, or the taps in area_table_
     cl_int area_x_spans = 0;
     cl_int area_y_spans = 0;
@@ -319,8 +321,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
       tmp_ = buffer(full.bytes(), "filter rows");
       fed_scratch_ = buffer(full.bytes(), "FED step image");
       conductivity_ = buffer(full.bytes(), "conductivity");
+      derivatives_ = buffer(2 * full.bytes(), "Hessian first derivatives");
     }
-    derivatives_ = buffer(2 * full.bytes(), "Hessian first derivatives");
     contrast_smoothed_ = buffer(full.bytes(), "contrast image");
     magnitude_ = buffer(full.bytes(), "gradient magnitude");
 
@@ -339,6 +341,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     levels_.assign(plan.level_count(), {});
     std::vector<cl_int2> area_table;
     cl_uint candidate_total = 0;
+    const auto compute_units = static_cast<int>(device_->device().compute_units);
+    std::size_t hessian_ring_floats = 1;
     for (std::size_t i = 0; i < plan.level_count(); ++i) {
       const LevelGeometry& g = plan.levels[i];
       DeviceLevel& d = device_levels_[i];
@@ -346,6 +350,14 @@ class OpenClBackend final : public ScaleSpaceBackend {
       d.smoothed = buffer(d.layout.bytes(), "smoothed image");
       if (i > 0) d.evolved = buffer(d.layout.bytes(), "evolved image");
       d.response = buffer(d.layout.bytes(), "response");
+      if (in_bands_) {
+        // A band computes s derivative rows beyond its own next to each neighbour, each about half the
+        // work of a response row.
+        d.hessian_bands = band_count(g.height, 0.5 * g.derivative_radius, compute_units);
+        hessian_ring_floats = std::max(hessian_ring_floats, static_cast<std::size_t>(d.hessian_bands) * 2 *
+                                                                static_cast<std::size_t>(2 * g.derivative_radius + 1) *
+                                                                static_cast<std::size_t>(d.layout.pitch));
+      }
       // Strict 3x3 maxima are never 8-neighbours, so at most one per 2x2 block of the interior.
       const int inner_width = std::max(0, g.width - 2 * g.border);
       const int inner_height = std::max(0, g.height - 2 * g.border);
@@ -371,13 +383,16 @@ class OpenClBackend final : public ScaleSpaceBackend {
       for (float tau : taus) half_taus.push_back(0.5f * tau);
       if (in_bands_ && !taus.empty()) {
         const int steps = static_cast<int>(taus.size());
-        d.fed_bands = fed_band_count(d.layout.height, steps, static_cast<int>(device_->device().compute_units));
+        d.fed_bands = fed_band_count(d.layout.height, steps, compute_units);
         const auto ring_rows = static_cast<std::size_t>(3 * (steps - 1) + steps + 2);
         ring_floats = std::max(ring_floats, static_cast<std::size_t>(d.fed_bands) * ring_rows *
                                                 static_cast<std::size_t>(d.layout.pitch));
       }
     }
-    if (in_bands_) fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
+    if (in_bands_) {
+      fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
+      hessian_rings_ = buffer(sizeof(float) * hessian_ring_floats, "Hessian derivative rings");
+    }
     half_taus_ = half_taus.empty() ? opencl::Buffer() : upload_new(half_taus, "FED step sizes");
 
     area_table_ = area_table.empty() ? opencl::Buffer() : upload_new(area_table, "area resampling taps");
@@ -645,19 +660,27 @@ class OpenClBackend final : public ScaleSpaceBackend {
     const float edge = smoothing.front();
     const float centre = smoothing[static_cast<std::size_t>(s)];
     const auto sf = static_cast<float>(s);
+    const float scale = sf * sf * sf * sf;
     const auto hessian_stage = &StageTimes::hessian;
-    run_rows(hessian_stage,
-             with_args(kernels_.hessian_first_derivatives, d.smoothed, derivatives_, d.layout.arg(), s, edge, centre),
-             d.layout);
-    // Lx and Ly lie one above the other: one image of twice the height for the margins.
-    ImageLayout both = d.layout;
-    both.height *= 2;
-    extend(derivatives_, both, kBorderReflect101, s, hessian_stage);
-    run_rows(hessian_stage,
-             with_args(kernels_.hessian_determinant, derivatives_, d.response, d.layout.arg(), s, edge, centre,
-                       sf * sf * sf * sf),
-             d.layout);
-
+    if (in_bands_) {
+      run_bands(hessian_stage,
+                with_args(kernels_.hessian_in_bands, d.smoothed, d.response, hessian_rings_, d.layout.arg(), s, edge,
+                          centre, scale, d.hessian_bands),
+                d.hessian_bands);
+    } else {
+      run_rows(hessian_stage,
+               with_args(kernels_.hessian_first_derivatives, d.smoothed, derivatives_, d.layout.arg(), s, edge,
+                         centre),
+               d.layout);
+      // Lx and Ly lie one above the other: one image of twice the height for the margins.
+      ImageLayout both = d.layout;
+      both.height *= 2;
+      extend(derivatives_, both, kBorderReflect101, s, hessian_stage);
+      run_rows(hessian_stage,
+               with_args(kernels_.hessian_determinant, derivatives_, d.response, d.layout.arg(), s, edge, centre,
+                         scale),
+               d.layout);
+    }
     const int inner_width = g.width - 2 * g.border;
     const int inner_height = g.height - 2 * g.border;
     if (inner_width <= 0 || inner_height <= 0) return;
@@ -736,8 +759,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
   int vector_width_ = 4;
   std::size_t row_group_width_ = 32;
   std::size_t group_height_ = 8;
-  // Whether the FED and the Gaussians run a work-item per band of rows (fed_steps_in_bands,
-  // gaussian_in_bands), each band's passes in its core's cache: on devices whose work-groups are threads
+  // Whether the FED, the Gaussians and the Hessian run a work-item per band of rows (fed_steps_in_bands,
+  // gaussian_in_bands, hessian_in_bands), each band's passes in its core's cache: on devices whose work-groups are threads
   // of a CPU. A GPU runs a launch per pass over the whole image, a vector per work-item.
   bool in_bands_ = false;
 
@@ -748,7 +771,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
   opencl::Buffer input_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, derivatives_, contrast_smoothed_, magnitude_;
   opencl::Buffer column_max_, max_bits_, partial_histograms_, histogram_, contrast_buffer_;
   cl_int histogram_groups_ = 1;
-  opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_;
+  opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_, hessian_rings_;
   std::vector<DeviceLevel> device_levels_;
   std::vector<TimedEvent> events_;
 

@@ -1,5 +1,5 @@
 # On PoCL's CPU device the FED and the Gaussians of each level run in bands of rows, as many as the
-# device's compute units ask for (the FED's from the model of fed_bands.hpp); the keypoints must not
+# device's compute units ask for (the FED's and the Hessian's from the model of band_count.hpp); the keypoints must not
 # depend on that. PoCL takes its compute units
 # from the environment, read once per process (POCL_MAX_PTHREAD_COUNT in PoCL 3, POCL_CPU_MAX_CU_NUM
 # since PoCL 4), hence one process per count: 1 (one band per level), 2 and 3 (2, 3, 4 or 6 bands). The
