@@ -17,19 +17,14 @@ float2 subpixel_offset(__global const float* up, __global const float* row, __gl
 // counter so that only they go back to the host (in arbitrary order: the host sorts them).
 // A candidate is (x, y, response, dx, dy), the bits of kazeslam::scalespace::Candidate, with the
 // sub-pixel offset of stages::subpixel_offset fitted to the 3x3 neighbourhood the test loaded; the level's
-// counter is counters[level], its slice holds `capacity` candidates from candidate `first`.
-// Work-item (i, j) tests the lanes from column border + i * VECTOR_WIDTH of row border + j.
-__kernel void find_candidates(__global const float* response, layout_t g, int border, float threshold,
-                              __global uint* counters, int level, __global int* candidates, int first,
-                              uint capacity) {
-  const int x = border + get_global_id(0) * VECTOR_WIDTH;
-  const int y = border + get_global_id(1);
-  if (x >= g.x - border || y >= g.y - border) return;
-  __global const float* row = response + pixel_offset(g, x, y);
-  __global const float* up = row - g.z;
-  __global const float* down = row + g.z;
+// counter is `counter`, its slice of `candidates` holds `capacity` of them.
+// candidates_at tests the lanes from column x of row y, given that row's pixel x and the same column of
+// the rows above and below (their margins readable).
+INLINE void candidates_at(__global const float* up, __global const float* row, __global const float* down, int x,
+                          int y, int width, int border, float threshold, __global uint* counter,
+                          __global int* candidates, uint capacity) {
   const floatv v = load(row);
-  const intv found = x + LANES < g.x - border && v > threshold && v > load(up - 1) && v > load(up) &&
+  const intv found = x + LANES < width - border && v > threshold && v > load(up - 1) && v > load(up) &&
                      v > load(up + 1) && v > load(row - 1) && v > load(row + 1) && v > load(down - 1) &&
                      v > load(down) && v > load(down + 1);
   if (!any(found)) return;
@@ -37,10 +32,10 @@ __kernel void find_candidates(__global const float* response, layout_t g, int bo
   const int* lanes = (const int*)&found;
   uint count = 0;
   for (int lane = 0; lane < VECTOR_WIDTH; ++lane) count += lanes[lane] != 0;
-  uint slot = atomic_add(counters + level, count);
+  uint slot = atomic_add(counter, count);
   for (int lane = 0; lane < VECTOR_WIDTH && slot < capacity; ++lane) {
     if (!lanes[lane]) continue;
-    __global int* candidate = candidates + 5 * ((size_t)first + slot++);
+    __global int* candidate = candidates + 5 * (size_t)slot++;
     const float2 offset = subpixel_offset(up + lane, row + lane, down + lane);
     candidate[0] = x + lane;
     candidate[1] = y;
@@ -48,4 +43,17 @@ __kernel void find_candidates(__global const float* response, layout_t g, int bo
     candidate[3] = as_int(offset.x);
     candidate[4] = as_int(offset.y);
   }
+}
+
+// Work-item (i, j) tests the lanes from column border + i * VECTOR_WIDTH of row border + j; the level's
+// counter is counters[level], its slice starts at candidate `first`.
+__kernel void find_candidates(__global const float* response, layout_t g, int border, float threshold,
+                              __global uint* counters, int level, __global int* candidates, int first,
+                              uint capacity) {
+  const int x = border + get_global_id(0) * VECTOR_WIDTH;
+  const int y = border + get_global_id(1);
+  if (x >= g.x - border || y >= g.y - border) return;
+  __global const float* row = response + pixel_offset(g, x, y);
+  candidates_at(row - g.z, row, row + g.z, x, y, g.x, border, threshold, counters + level,
+                candidates + 5 * (size_t)first, capacity);
 }

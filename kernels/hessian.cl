@@ -67,21 +67,29 @@ __kernel void hessian_determinant(__global const float* derivatives, __global fl
         response + row + x);
 }
 
-// The whole response in one launch for devices whose work-groups run as threads of a CPU, a work-item
-// per band of rows (band_rows). The rows of Lx and Ly live in rings of 2 s + 1 rows each (`rings`: two
-// such rings of the level's pitch per band), computed just ahead of the response rows that read them,
-// their margins filled by the work-item: they stay in the core's cache. Every row a response row reads,
-// reflected or not, lies within s rows of it, so the ring holds them all. A band computes the derivative
-// rows up to s beyond its own again, with the same instructions as its neighbour.
+// The whole response of a level and its candidates in one launch for devices whose work-groups run as
+// threads of a CPU, a work-item per band of rows (band_rows). The rows of Lx and Ly live in rings of
+// 2 s + 1 rows each, computed just ahead of the response rows that read them, their margins filled by
+// the work-item: they stay in the core's cache. Every row a response row reads, reflected or not, lies
+// within s rows of it, so the ring holds them all. The band's response rows go to `response`; the row
+// above the band and the row below it, which the candidate test of the band's first and last rows reads,
+// are computed too, into rows of their own. Candidates as find_candidates, with the same arguments. `rings` holds 2 (2 s + 1) + 2 rows of the level's pitch per band. A band
+// computes the rows beyond its own with the same instructions as its neighbour.
 __kernel void hessian_in_bands(__global const float* smoothed, __global float* response, __global float* rings,
-                               layout_t g, int s, float edge, float centre, float scale, int bands) {
+                               layout_t g, int s, float edge, float centre, float scale, int bands, int border,
+                               float threshold, __global uint* counters, int level, __global int* candidates,
+                               int first_candidate, uint capacity) {
   int y_begin, y_end;
   if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
   const int ring_rows = 2 * s + 1;
-  __global float* lx = rings + get_global_id(0) * (size_t)(2 * ring_rows * g.z) + g.w;
+  __global float* lx = rings + get_global_id(0) * (size_t)((2 * ring_rows + 2) * g.z) + g.w;
   __global float* ly = lx + ring_rows * g.z;
-  int next = max(0, y_begin - s);  // the next derivative row to compute
-  for (int y = y_begin; y < y_end; ++y) {
+  __global float* above = ly + ring_rows * g.z;  // response row y_begin - 1
+  __global float* below = above + g.z;           // response row y_end
+  const int first = max(0, y_begin - 1);
+  const int last = min(g.y - 1, y_end);
+  int next = max(0, first - s);  // the next derivative row to compute
+  for (int y = first; y <= last; ++y) {
     for (; next <= min(g.y - 1, y + s); ++next) {
       __global const float* row = smoothed + pixel_offset(g, 0, next);
       __global const float* up = smoothed + pixel_offset(g, 0, reflect101_index(next - s, g.y));
@@ -95,9 +103,19 @@ __kernel void hessian_in_bands(__global const float* smoothed, __global float* r
     const int up = (reflect101_index(y - s, g.y) % ring_rows) * g.z;
     const int row = (y % ring_rows) * g.z;
     const int down = (reflect101_index(y + s, g.y) % ring_rows) * g.z;
-    __global float* out = response + pixel_offset(g, 0, y);
+    __global float* out = y < y_begin ? above : y >= y_end ? below : response + pixel_offset(g, 0, y);
     for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
       store(determinant_at(lx + up, lx + row, lx + down, ly + up, ly + down, x, s, edge, centre, scale), out + x);
+    }
+    // Row y - 1 of the band now has its rows above and below.
+    const int tested = y - 1;
+    if (tested < y_begin || tested >= y_end || tested < border || tested >= g.y - border) continue;
+    __global const float* tested_up = tested - 1 < y_begin ? above : response + pixel_offset(g, 0, tested - 1);
+    __global const float* tested_row = response + pixel_offset(g, 0, tested);
+    __global const float* tested_down = y >= y_end ? below : out;
+    for (int x = border; x < g.x - border; x += VECTOR_WIDTH) {
+      candidates_at(tested_up + x, tested_row + x, tested_down + x, x, tested, g.x, border, threshold,
+                    counters + level, candidates + 5 * (size_t)first_candidate, capacity);
     }
   }
 }

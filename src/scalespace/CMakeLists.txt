@@ -1,8 +1,9 @@
 find_package(OpenCL REQUIRED)
 
 # The OpenCL kernels are compiled into the library as string literals (kernels/embed_kernels.cmake),
-# concatenated in this order: common.cl defines what the others use.
-set(kazeslam_kernel_names common.cl filters.cl contrast.cl diffusion.cl hessian.cl extrema.cl)
+# concatenated in this order: common.cl defines what the others use, extrema.cl the candidate test that
+# hessian.cl's band kernel runs.
+set(kazeslam_kernel_names common.cl filters.cl contrast.cl diffusion.cl extrema.cl hessian.cl)
 list(TRANSFORM kazeslam_kernel_names PREPEND ${PROJECT_SOURCE_DIR}/kernels/ OUTPUT_VARIABLE kazeslam_kernel_files)
 string(JOIN "," kazeslam_kernel_list ${kazeslam_kernel_files})
 set(kazeslam_kernel_cpp ${CMAKE_CURRENT_BINARY_DIR}/opencl_kernel_sources.cpp)

@@ -351,11 +351,11 @@ class OpenClBackend final : public ScaleSpaceBackend {
       if (i > 0) d.evolved = buffer(d.layout.bytes(), "evolved image");
       d.response = buffer(d.layout.bytes(), "response");
       if (in_bands_) {
-        // A band computes s derivative rows beyond its own next to each neighbour, each about half the
-        // work of a response row.
-        d.hessian_bands = band_count(g.height, 0.5 * g.derivative_radius, compute_units);
-        hessian_ring_floats = std::max(hessian_ring_floats, static_cast<std::size_t>(d.hessian_bands) * 2 *
-                                                                static_cast<std::size_t>(2 * g.derivative_radius + 1) *
+        // Next to each neighbour a band computes s derivative rows beyond its own, each about half the
+        // work of a response row, and one response row.
+        d.hessian_bands = band_count(g.height, 0.5 * g.derivative_radius + 1, compute_units);
+        const auto ring_rows = static_cast<std::size_t>(2 * (2 * g.derivative_radius + 1) + 2);
+        hessian_ring_floats = std::max(hessian_ring_floats, static_cast<std::size_t>(d.hessian_bands) * ring_rows *
                                                                 static_cast<std::size_t>(d.layout.pitch));
       }
       // Strict 3x3 maxima are never 8-neighbours, so at most one per 2x2 block of the interior.
@@ -651,7 +651,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
            1);
   }
 
-  // The response of level i from its smoothed image, then its candidates.
+  // The response of level i from its smoothed image and its candidates: on CPU devices in one launch of
+  // hessian_in_bands, elsewhere the first derivatives, the determinant and find_candidates.
   void hessian(const ScaleSpacePlan& plan, std::size_t i) {
     const DeviceLevel& d = device_levels_[i];
     const LevelGeometry& g = plan.levels[i];
@@ -662,32 +663,33 @@ class OpenClBackend final : public ScaleSpaceBackend {
     const auto sf = static_cast<float>(s);
     const float scale = sf * sf * sf * sf;
     const auto hessian_stage = &StageTimes::hessian;
+    const auto border = static_cast<cl_int>(g.border);
+    const auto level = static_cast<cl_int>(i);
+    const auto first = static_cast<cl_int>(d.candidate_first);
     if (in_bands_) {
       run_bands(hessian_stage,
                 with_args(kernels_.hessian_in_bands, d.smoothed, d.response, hessian_rings_, d.layout.arg(), s, edge,
-                          centre, scale, d.hessian_bands),
+                          centre, scale, d.hessian_bands, border, plan.options.threshold, counters_, level,
+                          candidates_, first, d.candidate_capacity),
                 d.hessian_bands);
-    } else {
-      run_rows(hessian_stage,
-               with_args(kernels_.hessian_first_derivatives, d.smoothed, derivatives_, d.layout.arg(), s, edge,
-                         centre),
-               d.layout);
-      // Lx and Ly lie one above the other: one image of twice the height for the margins.
-      ImageLayout both = d.layout;
-      both.height *= 2;
-      extend(derivatives_, both, kBorderReflect101, s, hessian_stage);
-      run_rows(hessian_stage,
-               with_args(kernels_.hessian_determinant, derivatives_, d.response, d.layout.arg(), s, edge, centre,
-                         scale),
-               d.layout);
+      return;
     }
+    run_rows(hessian_stage,
+             with_args(kernels_.hessian_first_derivatives, d.smoothed, derivatives_, d.layout.arg(), s, edge, centre),
+             d.layout);
+    // Lx and Ly lie one above the other: one image of twice the height for the margins.
+    ImageLayout both = d.layout;
+    both.height *= 2;
+    extend(derivatives_, both, kBorderReflect101, s, hessian_stage);
+    run_rows(hessian_stage,
+             with_args(kernels_.hessian_determinant, derivatives_, d.response, d.layout.arg(), s, edge, centre, scale),
+             d.layout);
     const int inner_width = g.width - 2 * g.border;
     const int inner_height = g.height - 2 * g.border;
     if (inner_width <= 0 || inner_height <= 0) return;
     run_rows(&StageTimes::candidates,
-             with_args(kernels_.find_candidates, d.response, d.layout.arg(), static_cast<cl_int>(g.border),
-                       plan.options.threshold, counters_, static_cast<cl_int>(i), candidates_,
-                       static_cast<cl_int>(d.candidate_first), d.candidate_capacity),
+             with_args(kernels_.find_candidates, d.response, d.layout.arg(), border, plan.options.threshold, counters_,
+                       level, candidates_, first, d.candidate_capacity),
              static_cast<std::size_t>(inner_width), static_cast<std::size_t>(inner_height));
   }
 

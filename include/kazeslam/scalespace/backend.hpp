@@ -42,7 +42,8 @@ struct StageTimes {
   double diffusion = 0;     // FED steps (with the conductivities where the FED's sweep computes them: the
                             // cpu backend, the opencl backend on CPU devices)
   double hessian = 0;       // determinant of the Hessian
-  double candidates = 0;    // thresholded 3x3 maxima
+  double candidates = 0;    // thresholded 3x3 maxima (in the Hessian's sweep, counted there, on the cpu
+                            // backend and the opencl backend on CPU devices; what remains is their transfer)
   double selection = 0;     // suppression across levels and sub-pixel refinement
   double total() const {
     return contrast + smoothing + conductivity + diffusion + hessian + candidates + selection;
