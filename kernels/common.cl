@@ -126,15 +126,20 @@ INLINE bool band_rows(int height, int bands, int* y_begin, int* y_end) {
   return true;
 }
 
-// The unnormalised 3x3 Scharr derivatives (weights 3, 10, 3) of the lanes at (x, y), Reflect101
-// border (rows here, columns by the margins), summed in the order of stages::scharr.
-INLINE void scharr_at(__global const float* image, layout_t g, int x, int y, floatv* dx, floatv* dy) {
-  __global const float* up = image + pixel_offset(g, x, reflect101_index(y - 1, g.y));
-  __global const float* row = image + pixel_offset(g, x, y);
-  __global const float* down = image + pixel_offset(g, x, reflect101_index(y + 1, g.y));
+// The unnormalised 3x3 Scharr derivatives (weights 3, 10, 3) of the lanes at `row`, with the same
+// columns of the rows above and below at `up` and `down`, summed in the order of stages::scharr.
+INLINE void scharr_in_rows(__global const float* up, __global const float* row, __global const float* down, floatv* dx,
+                           floatv* dy) {
   const floatv up_left = load(up - 1), up_centre = load(up), up_right = load(up + 1);
   const floatv down_left = load(down - 1), down_centre = load(down), down_right = load(down + 1);
   *dx = 3.0f * (up_right - up_left) + 10.0f * (load(row + 1) - load(row - 1)) + 3.0f * (down_right - down_left);
   *dy = (3.0f * down_left + 10.0f * down_centre + 3.0f * down_right) -
         (3.0f * up_left + 10.0f * up_centre + 3.0f * up_right);
+}
+
+// scharr_in_rows at the lanes at (x, y) of an image, Reflect101 border (rows here, columns by the
+// margins).
+INLINE void scharr_at(__global const float* image, layout_t g, int x, int y, floatv* dx, floatv* dy) {
+  scharr_in_rows(image + pixel_offset(g, x, reflect101_index(y - 1, g.y)), image + pixel_offset(g, x, y),
+                 image + pixel_offset(g, x, reflect101_index(y + 1, g.y)), dx, dy);
 }

@@ -35,21 +35,27 @@ __kernel void gaussian_rows(__global const float* src, __global float* dst, layo
   store(horizontal_taps(src + pixel_offset(g, x, y), weights, radius), dst + pixel_offset(g, x, y));
 }
 
+// Row y of the Gaussian of src into `out` (pixel 0 of a row), through `vertical`, a row with margins
+// for the vertical pass, which stays in the core's cache instead of making an image.
+INLINE void gaussian_row(__global const float* src, layout_t g, int y, __constant float* weights, int radius,
+                         __global float* vertical, __global float* out) {
+  for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(vertical_taps(src, g, x, y, weights, radius), vertical + x);
+  extend_row(vertical, g.x, BORDER_REPLICATE, radius);
+  for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(horizontal_taps(vertical + x, weights, radius), out + x);
+}
+
 // The whole Gaussian in one launch for devices whose work-groups run as threads of a CPU, a work-item
-// per band of rows (band_rows): each row's vertical pass goes into the band's row of `rows` (the image's
-// pitch), whose margins the work-item replicates, and its horizontal pass into dst, whose margins it then
-// fills by `border` as far as `reach` (none for 0). The vertical pass stays in the core's cache instead
-// of making an image, and no extend_rows launches are needed.
+// per band of rows (band_rows), the vertical pass in the band's row of `rows` (the image's pitch). The
+// work-item then fills the margins of dst's rows by `border` as far as `reach` (none for 0), so that no
+// extend_rows launches are needed.
 __kernel void gaussian_in_bands(__global const float* src, __global float* dst, __global float* rows, layout_t g,
                                 __constant float* weights, int radius, int bands, int border, int reach) {
   int y_begin, y_end;
   if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
   __global float* vertical = rows + (size_t)get_global_id(0) * g.z + g.w;
   for (int y = y_begin; y < y_end; ++y) {
-    for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(vertical_taps(src, g, x, y, weights, radius), vertical + x);
-    extend_row(vertical, g.x, BORDER_REPLICATE, radius);
     __global float* out = dst + pixel_offset(g, 0, y);
-    for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(horizontal_taps(vertical + x, weights, radius), out + x);
+    gaussian_row(src, g, y, weights, radius, vertical, out);
     extend_row(out, g.x, border, reach);
   }
 }

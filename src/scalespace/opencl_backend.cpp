@@ -249,6 +249,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
           fed_steps_in_bands(make(program, "fed_steps_in_bands")),
           gaussian_in_bands(make(program, "gaussian_in_bands")),
           hessian_in_bands(make(program, "hessian_in_bands")),
+          gradient_magnitude_in_bands(make(program, "gradient_magnitude_in_bands")),
+          magnitude_histogram_in_bands(make(program, "magnitude_histogram_in_bands")),
           hessian_first_derivatives(make(program, "hessian_first_derivatives")),
           hessian_determinant(make(program, "hessian_determinant")),
           find_candidates(make(program, "find_candidates")) {}
@@ -262,7 +264,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_step, fed_steps_in_one_group, fed_steps_in_bands, gaussian_in_bands, hessian_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
+        fed_step, fed_steps_in_one_group, fed_steps_in_bands, gaussian_in_bands, hessian_in_bands, gradient_magnitude_in_bands,
+        magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
   };
 
   struct DeviceLevel {
@@ -315,7 +318,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     input_ = buffer(full.bytes(), "input image");
     start_ = buffer(full.bytes(), "octave start image");
     if (in_bands_) {
-      band_rows_ = buffer(sizeof(float) * static_cast<std::size_t>(full.pitch) *
+      // Four rows per band: gradient_magnitude_in_bands's (gaussian_in_bands uses the first).
+      band_rows_ = buffer(sizeof(float) * 4 * static_cast<std::size_t>(full.pitch) *
                               static_cast<std::size_t>(row_band_count(full)), "filter rows of the bands");
     } else {
       tmp_ = buffer(full.bytes(), "filter rows");
@@ -323,13 +327,16 @@ class OpenClBackend final : public ScaleSpaceBackend {
       conductivity_ = buffer(full.bytes(), "conductivity");
       derivatives_ = buffer(2 * full.bytes(), "Hessian first derivatives");
     }
-    contrast_smoothed_ = buffer(full.bytes(), "contrast image");
+    if (!in_bands_) contrast_smoothed_ = buffer(full.bytes(), "contrast image");
     magnitude_ = buffer(full.bytes(), "gradient magnitude");
 
     const auto bins = static_cast<std::size_t>(plan.options.contrast_bins);
-    histogram_groups_ = static_cast<cl_int>(std::clamp<std::size_t>(kHistogramBudgetBytes / (bins * sizeof(cl_uint)), 1,
-                                                                    static_cast<std::size_t>(plan.width)));
-    column_max_ = buffer(sizeof(cl_uint) * column_max_count(full), "column maxima");
+    // One partial histogram per band of rows or per group of columns.
+    const std::size_t partials = in_bands_ ? static_cast<std::size_t>(row_band_count(full))
+                                           : static_cast<std::size_t>(plan.width);
+    histogram_groups_ =
+        static_cast<cl_int>(std::clamp<std::size_t>(kHistogramBudgetBytes / (bins * sizeof(cl_uint)), 1, partials));
+    column_max_ = buffer(sizeof(cl_uint) * maxima_count(full), "column maxima");
     max_bits_ = buffer(sizeof(cl_uint), "maximum magnitude");
     partial_histograms_ = buffer(sizeof(cl_uint) * bins * static_cast<std::size_t>(histogram_groups_), "histograms");
     histogram_ = buffer(sizeof(cl_uint) * bins, "histogram");
@@ -401,8 +408,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
     prepared_ = plan;
   }
 
-  // column_maxima reduces each vector of columns to one value.
-  std::size_t column_max_count(const ImageLayout& layout) const {
+  // The partial maxima of the magnitudes: one per band where in_bands_, else one per vector of columns
+  // (column_maxima).
+  std::size_t maxima_count(const ImageLayout& layout) const {
+    if (in_bands_) return static_cast<std::size_t>(row_band_count(layout));
     return (static_cast<std::size_t>(layout.width) + static_cast<std::size_t>(vector_width_) - 1) /
            static_cast<std::size_t>(vector_width_);
   }
@@ -627,17 +636,30 @@ class OpenClBackend final : public ScaleSpaceBackend {
     const DetectorOptions& o = plan.options;
     const ImageLayout& full = device_levels_[0].layout;
     const auto contrast = &StageTimes::contrast;
-    gaussian(input_, contrast_smoothed_, full, unit_weights_, unit_radius_, contrast, kBorderReplicate, 0);
-    run_rows(contrast, with_args(kernels_.gradient_magnitude, contrast_smoothed_, magnitude_, full.arg()), full);
-    const std::size_t column_vectors = column_max_count(full);
-    run_1d(contrast, with_args(kernels_.column_maxima, magnitude_, full.arg(), column_max_), column_vectors);
-    run_1d(contrast,
-           with_args(kernels_.reduce_maxima, column_max_, static_cast<cl_int>(column_vectors), max_bits_), 1);
     const auto bins = static_cast<cl_int>(o.contrast_bins);
-    run_1d(contrast,
-           with_args(kernels_.magnitude_histogram, magnitude_, full.arg(), max_bits_, bins, histogram_groups_,
-                     partial_histograms_),
-           static_cast<std::size_t>(histogram_groups_));
+    const std::size_t maxima = maxima_count(full);
+    if (in_bands_) {
+      run_bands(contrast,
+                with_args(kernels_.gradient_magnitude_in_bands, input_, magnitude_, band_rows_, full.arg(),
+                          unit_weights_, unit_radius_, static_cast<cl_int>(maxima), column_max_),
+                static_cast<cl_int>(maxima));
+    } else {
+      gaussian(input_, contrast_smoothed_, full, unit_weights_, unit_radius_, contrast, kBorderReplicate, 0);
+      run_rows(contrast, with_args(kernels_.gradient_magnitude, contrast_smoothed_, magnitude_, full.arg()), full);
+      run_1d(contrast, with_args(kernels_.column_maxima, magnitude_, full.arg(), column_max_), maxima);
+    }
+    run_1d(contrast, with_args(kernels_.reduce_maxima, column_max_, static_cast<cl_int>(maxima), max_bits_), 1);
+    if (in_bands_) {
+      run_bands(contrast,
+                with_args(kernels_.magnitude_histogram_in_bands, magnitude_, full.arg(), max_bits_, bins,
+                          histogram_groups_, partial_histograms_),
+                histogram_groups_);
+    } else {
+      run_1d(contrast,
+             with_args(kernels_.magnitude_histogram, magnitude_, full.arg(), max_bits_, bins, histogram_groups_,
+                       partial_histograms_),
+             static_cast<std::size_t>(histogram_groups_));
+    }
     run_1d(contrast, with_args(kernels_.reduce_histogram, partial_histograms_, bins, histogram_groups_, histogram_),
            static_cast<std::size_t>(bins));
     // percentile = fraction 2^exponent with fraction in [0.5, 1): a 24-bit integer mantissa times 2^-shift.
