@@ -25,12 +25,13 @@ INLINE float octave_contrast(__global const float* contrast, int octave) {
   return k;
 }
 
-// c = g(|Scharr(smoothed)|^2 / k^2) of the vector at (x, y) into `out`. The margins of `smoothed` hold
-// its reflected border.
-INLINE void conductivity_at(__global const float* smoothed, layout_t g, int x, int y, float k, int diffusivity,
-                            __global float* out) {
+// c = g(|Scharr(smoothed)|^2 / k^2) of the vector at `row` into `out`, with the same columns of the
+// smoothed rows above and below (reflected at the borders) at `up` and `down`. The margins of the rows
+// hold their reflected borders.
+INLINE void conductivity_in_rows(__global const float* up, __global const float* row, __global const float* down,
+                                 float k, int diffusivity, __global float* out) {
   floatv dx, dy;
-  scharr_at(smoothed, g, x, y, &dx, &dy);
+  scharr_in_rows(up, row, down, &dx, &dy);
   store(conductivity_of(dx * dx + dy * dy, k, diffusivity), out);
 }
 
@@ -40,7 +41,9 @@ __kernel void conductivity(__global const float* smoothed, __global float* c, la
   const int x = get_global_id(0) * VECTOR_WIDTH;
   const int y = get_global_id(1);
   if (x >= g.x || y >= g.y) return;
-  conductivity_at(smoothed, g, x, y, octave_contrast(contrast, octave), diffusivity, c + pixel_offset(g, x, y));
+  conductivity_in_rows(smoothed + pixel_offset(g, x, reflect101_index(y - 1, g.y)), smoothed + pixel_offset(g, x, y),
+                       smoothed + pixel_offset(g, x, reflect101_index(y + 1, g.y)), octave_contrast(contrast, octave),
+                       diffusivity, c + pixel_offset(g, x, y));
 }
 
 // One explicit step (stages::fed_step) of the vector at column x of a row: L += tau/2 * sum over the 4
@@ -101,38 +104,64 @@ __kernel void fed_steps_in_one_group(__global const float* start, __global float
   }
 }
 
-// Every FED step of a level in one launch, for devices whose work-groups run as threads of a CPU: one
-// work-item per work-group (no barriers, which cost PoCL 5-10x), each computing the rows of its band
-// (band_rows) as a row wavefront. Step j computes row y as soon as step j - 1 has row y + 1, so each
-// intermediate image lives in a ring of three rows, and the conductivities (the conductivity kernel's,
-// from `smoothed`) are computed just ahead of the first step into a ring of steps + 2 rows: everything
-// stays in the core's cache, and the level's images are read once and written once instead of once per
-// step. `rings` holds 3 (steps - 1) + steps + 2 rows of the
-// level's pitch per band. The rows beyond the band that its later steps need (one fewer per step, a
-// triangle) are computed again by the neighbouring band with the same instructions, so the result does
-// not depend on the band count. Steps and half_taus as in fed_steps_in_one_group.
-__kernel void fed_steps_in_bands(__global const float* start, __global float* result, __global float* rings,
-                                 __global const float* smoothed, layout_t g, __global const float* contrast,
-                                 int octave, int diffusivity, __constant float* half_taus, int first, int steps,
-                                 int bands) {
+// Row y of an image whose band of rows [y_begin, y_end) a work-item writes into `image` and whose rows
+// beyond the band it keeps in a ring of three rows, `beyond` (row y % 3).
+INLINE __global float* band_or_ring_row(__global float* image, __global float* beyond, layout_t g, int y, int y_begin,
+                                        int y_end) {
+  return y >= y_begin && y < y_end ? image + pixel_offset(g, 0, y) : beyond + (y % 3) * g.z;
+}
+
+// A level's smoothing and all its FED steps in one launch, for devices whose work-groups run as threads
+// of a CPU: one work-item per work-group (no barriers, which cost PoCL 5-10x), each computing the rows of
+// its band (band_rows) as a row wavefront. From `start` it computes the Gaussian (`weights`, `radius`)
+// into `smoothed`, with Reflect101 margins as far as `smoothed_reach`; the conductivities from the smoothed rows
+// (the conductivity kernel's) just ahead of the first step; and step j's row y as soon as step j - 1 has
+// row y + 1, the last step into `result`. Each intermediate image lives in a ring of rows that stays in
+// the core's cache: three rows per step, steps + 2 rows of conductivities, three smoothed rows beyond the
+// band and the Gaussian's vertical pass, 3 (steps - 1) + steps + 2 + 4 rows of the level's pitch per band
+// in `rings`. The level's images are read once and written once instead of once per pass and step. The
+// rows beyond the band that its later steps need (one fewer per step, a triangle) are computed again by
+// the neighbouring band with the same instructions, so the result does not depend on the band count.
+// Steps and half_taus as in fed_steps_in_one_group.
+__kernel void smooth_and_diffuse_in_bands(__global const float* start, __global float* smoothed,
+                                          __global float* result, __global float* rings, layout_t g,
+                                          __constant float* weights, int radius, int smoothed_reach,
+                                          __global const float* contrast, int octave, int diffusivity,
+                                          __constant float* half_taus, int first, int steps, int bands) {
   int y_begin, y_end;
   if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
   const int c_rows = steps + 2;
-  __global float* ring = rings + get_global_id(0) * (size_t)((3 * (steps - 1) + c_rows) * g.z) + g.w;
+  __global float* ring = rings + get_global_id(0) * (size_t)((3 * (steps - 1) + c_rows + 4) * g.z) + g.w;
   __global float* c_ring = ring + 3 * (steps - 1) * g.z;
+  __global float* smoothed_beyond = c_ring + c_rows * g.z;
+  __global float* vertical = smoothed_beyond + 3 * g.z;
   const float k = octave_contrast(contrast, octave);
-  // The first step's rows reach steps - 1 beyond the band, its conductivities one more.
+  // The first step's rows reach steps - 1 beyond the band, its conductivities one more, and the smoothed
+  // rows those read one more again.
   const int c_end = min(g.y, y_end + steps);
   int c_next = max(0, y_begin - steps);
+  int smoothed_next = max(0, c_next - 1);
   for (int t = y_begin - (steps - 1); t < y_end + steps - 1; ++t) {
     for (; c_next < min(t + 2, c_end); ++c_next) {
+      for (; smoothed_next <= min(g.y - 1, c_next + 1); ++smoothed_next) {
+        __global float* out = band_or_ring_row(smoothed, smoothed_beyond, g, smoothed_next, y_begin, y_end);
+        gaussian_row(start, g, smoothed_next, weights, radius, vertical, out);
+        extend_row(out, g.x, BORDER_REFLECT101, smoothed_reach);
+      }
+      __global const float* up =
+          band_or_ring_row(smoothed, smoothed_beyond, g, reflect101_index(c_next - 1, g.y), y_begin, y_end);
+      __global const float* row = band_or_ring_row(smoothed, smoothed_beyond, g, c_next, y_begin, y_end);
+      __global const float* down =
+          band_or_ring_row(smoothed, smoothed_beyond, g, reflect101_index(c_next + 1, g.y), y_begin, y_end);
       __global float* out = c_ring + (c_next % c_rows) * g.z;
-      for (int x = 0; x < g.x; x += VECTOR_WIDTH) conductivity_at(smoothed, g, x, c_next, k, diffusivity, out + x);
+      for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
+        conductivity_in_rows(up + x, row + x, down + x, k, diffusivity, out + x);
+      }
     }
     for (int j = 0; j < steps; ++j) {
       const int y = t - j;
-      const int reach = steps - 1 - j;  // the rows beyond the band that the later steps need
-      if (y < max(0, y_begin - reach) || y >= min(g.y, y_end + reach)) continue;
+      const int later = steps - 1 - j;  // the rows beyond the band that the later steps need
+      if (y < max(0, y_begin - later) || y >= min(g.y, y_end + later)) continue;
       const int up = max(y - 1, 0);
       const int down = min(y + 1, g.y - 1);
       // Step j reads step j - 1's rows (`start` for the first step) and writes a ring row (the result

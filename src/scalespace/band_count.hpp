@@ -1,6 +1,6 @@
 // How many bands of rows a pass splits into when each band recomputes some rows of its neighbours (the
-// FED's row wavefront, cpu::fed_band and the opencl backend's fed_steps_in_bands; the opencl backend's
-// hessian_in_bands), so that both backends divide the work by the same model.
+// FED's row wavefront, cpu::fed_band and the opencl backend's smooth_and_diffuse_in_bands; the opencl
+// backend's hessian_in_bands), so that both backends divide the work by the same model.
 #pragma once
 
 #include <algorithm>

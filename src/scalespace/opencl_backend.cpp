@@ -246,7 +246,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           conductivity(make(program, "conductivity")),
           fed_step(make(program, "fed_step")),
           fed_steps_in_one_group(make(program, "fed_steps_in_one_group")),
-          fed_steps_in_bands(make(program, "fed_steps_in_bands")),
+          smooth_and_diffuse_in_bands(make(program, "smooth_and_diffuse_in_bands")),
           gaussian_in_bands(make(program, "gaussian_in_bands")),
           hessian_in_bands(make(program, "hessian_in_bands")),
           gradient_magnitude_in_bands(make(program, "gradient_magnitude_in_bands")),
@@ -264,7 +264,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_step, fed_steps_in_one_group, fed_steps_in_bands, gaussian_in_bands, hessian_in_bands, gradient_magnitude_in_bands,
+        fed_step, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands, gradient_magnitude_in_bands,
         magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
   };
 
@@ -276,7 +276,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     cl_uint candidate_first = 0;
     cl_uint candidate_capacity = 0;
     cl_int first_half_tau = 0;  // the level's FED steps in half_taus_
-    cl_int fed_bands = 0;  // where in_bands_, the bands of fed_steps_in_bands and hessian_in_bands
+    cl_int fed_bands = 0;  // where in_bands_, the bands of smooth_and_diffuse_in_bands and hessian_in_bands
     cl_int hessian_bands = 0;
     bool exact_halving = false;  // levels that start an octave: a 2x2 mean, or the taps in area_table_
     cl_int area_x_spans = 0;
@@ -391,7 +391,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
       if (in_bands_ && !taus.empty()) {
         const int steps = static_cast<int>(taus.size());
         d.fed_bands = fed_band_count(d.layout.height, steps, compute_units);
-        const auto ring_rows = static_cast<std::size_t>(3 * (steps - 1) + steps + 2);
+        const auto ring_rows = static_cast<std::size_t>(3 * (steps - 1) + steps + 2 + 4);
         ring_floats = std::max(ring_floats, static_cast<std::size_t>(d.fed_bands) * ring_rows *
                                                 static_cast<std::size_t>(d.layout.pitch));
       }
@@ -489,9 +489,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
         }
         start = &start_;
       }
-      smooth_level(plan, i, *start, unit_weights_, unit_radius_);
+      smooth_and_diffuse(plan, i, *start);
       hessian(plan, i);
-      diffuse(plan, i, *start);
     }
 
     cl_event read = nullptr;
@@ -629,7 +628,11 @@ class OpenClBackend final : public ScaleSpaceBackend {
                     const opencl::Buffer& weights, cl_int radius) {
     const DeviceLevel& d = device_levels_[i];
     gaussian(src, d.smoothed, d.layout, weights, radius, &StageTimes::smoothing, kBorderReflect101,
-             std::max(1, plan.levels[i].derivative_radius));
+             smoothed_reach(plan, i));
+  }
+
+  static cl_int smoothed_reach(const ScaleSpacePlan& plan, std::size_t i) {
+    return std::max(1, plan.levels[i].derivative_radius);
   }
 
   void enqueue_contrast_factor(const ScaleSpacePlan& plan) {
@@ -715,30 +718,32 @@ class OpenClBackend final : public ScaleSpaceBackend {
              static_cast<std::size_t>(inner_width), static_cast<std::size_t>(inner_height));
   }
 
-  // The FED steps of level i from `start` into its evolved image. Where in_bands_, one launch of
-  // fed_steps_in_bands, which computes the conductivities too: a work-item per band, each a row wavefront
-  // in its core's cache. Elsewhere the conductivity image, then a launch per step, ping-ponging with
-  // fed_scratch_ so that the last step lands in the evolved image, or one launch for all the steps where
-  // one work-group covers the level in a few sweeps.
-  void diffuse(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& start) {
+  // The smoothed image of level i and its FED steps from `start` into its evolved image. Where in_bands_
+  // (and the level has steps), one launch of smooth_and_diffuse_in_bands: a work-item per band, each a
+  // row wavefront in its core's cache. Elsewhere the Gaussian, the conductivity image, then a launch per
+  // step, ping-ponging with fed_scratch_ so that the last step lands in the evolved image, or one launch
+  // for all the steps where one work-group covers the level in a few sweeps.
+  void smooth_and_diffuse(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& start) {
     const DeviceLevel& d = device_levels_[i];
     const std::vector<float>& taus = plan.fed_steps[i - 1];
     const auto octave = static_cast<cl_int>(plan.levels[i].octave);
     const cl_int diffusivity = diffusivity_code(plan.options.diffusivity);
     const auto diffusion = &StageTimes::diffusion;
+    if (in_bands_ && !taus.empty()) {
+      run_bands(diffusion,
+                with_args(kernels_.smooth_and_diffuse_in_bands, start, d.smoothed, d.evolved, fed_rings_,
+                          d.layout.arg(), unit_weights_, unit_radius_, smoothed_reach(plan, i), contrast_buffer_,
+                          octave, diffusivity, half_taus_, d.first_half_tau, static_cast<cl_int>(taus.size()),
+                          d.fed_bands),
+                d.fed_bands);
+      return;
+    }
+    smooth_level(plan, i, start, unit_weights_, unit_radius_);
     if (taus.empty()) {
       cl_event event = nullptr;
       check(clEnqueueCopyBuffer(queue_.get(), start.get(), d.evolved.get(), 0, 0, d.layout.bytes(), 0, nullptr, &event),
             "clEnqueueCopyBuffer(evolved image)");
       events_.push_back({diffusion, opencl::Event(event)});
-      return;
-    }
-    if (in_bands_) {
-      run_bands(diffusion,
-                with_args(kernels_.fed_steps_in_bands, start, d.evolved, fed_rings_, d.smoothed, d.layout.arg(),
-                          contrast_buffer_, octave, diffusivity, half_taus_, d.first_half_tau,
-                          static_cast<cl_int>(taus.size()), d.fed_bands),
-                d.fed_bands);
       return;
     }
     run_rows(&StageTimes::conductivity,
@@ -783,9 +788,9 @@ class OpenClBackend final : public ScaleSpaceBackend {
   int vector_width_ = 4;
   std::size_t row_group_width_ = 32;
   std::size_t group_height_ = 8;
-  // Whether the FED, the Gaussians and the Hessian run a work-item per band of rows (fed_steps_in_bands,
-  // gaussian_in_bands, hessian_in_bands), each band's passes in its core's cache: on devices whose work-groups are threads
-  // of a CPU. A GPU runs a launch per pass over the whole image, a vector per work-item.
+  // Whether the stages run a work-item per band of rows (the *_in_bands kernels), each band's passes in
+  // its core's cache: on devices whose work-groups are threads of a CPU. A GPU runs a launch per pass
+  // over the whole image, a vector per work-item.
   bool in_bands_ = false;
 
   std::optional<ScaleSpacePlan> prepared_;
