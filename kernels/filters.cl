@@ -39,7 +39,17 @@ __kernel void gaussian_rows(__global const float* src, __global float* dst, layo
 // for the vertical pass, which stays in the core's cache instead of making an image.
 INLINE void gaussian_row(__global const float* src, layout_t g, int y, __constant float* weights, int radius,
                          __global float* vertical, __global float* out) {
-  for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(vertical_taps(src, g, x, y, weights, radius), vertical + x);
+  // The vertical taps one source row at a time, summed into `vertical` in vertical_taps' order: no index
+  // arithmetic per vector and tap, and the vectors' sums independent of each other.
+  for (int i = -radius; i <= radius; ++i) {
+    __global const float* row = src + pixel_offset(g, 0, replicate_index(y + i, g.y));
+    const float weight = weights[i + radius];
+    if (i == -radius) {
+      for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(0.0f + weight * load(row + x), vertical + x);
+    } else {
+      for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(load(vertical + x) + weight * load(row + x), vertical + x);
+    }
+  }
   extend_row(vertical, g.x, BORDER_REPLICATE, radius);
   for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(horizontal_taps(vertical + x, weights, radius), out + x);
 }
