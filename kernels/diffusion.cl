@@ -6,9 +6,10 @@
 #define DIFFUSIVITY_WEICKERT 2
 #define DIFFUSIVITY_CHARBONNIER 3
 
-// stages::conductivity.
-INLINE floatv conductivity_of(floatv gradient_squared, float k, int diffusivity) {
-  const floatv ratio = gradient_squared / (k * k);
+// stages::conductivity, with the ratio |grad|^2 / k^2 as a product by inverse_k2 = 1 / k^2 (as the cpu
+// backend computes it: one division per vector fewer, a difference of at most an ulp in the ratio).
+INLINE floatv conductivity_of(floatv gradient_squared, float inverse_k2, int diffusivity) {
+  const floatv ratio = gradient_squared * inverse_k2;
   switch (diffusivity) {
     case DIFFUSIVITY_G1: return exp(-ratio);
     case DIFFUSIVITY_WEICKERT: return 1.0f - exp(-3.315f / (ratio * ratio * ratio * ratio));
@@ -17,22 +18,43 @@ INLINE floatv conductivity_of(floatv gradient_squared, float k, int diffusivity)
   }
 }
 
-// The contrast factor of an octave: the image's times 0.75 per octave, multiplied once per octave as the
-// reference does.
-INLINE float octave_contrast(__global const float* contrast, int octave) {
+// 1 / k^2 for the contrast factor k of an octave: the image's times 0.75 per octave, multiplied once
+// per octave as the reference does.
+INLINE float inverse_k2(__global const float* contrast, int octave) {
   float k = *contrast;
   for (int o = 0; o < octave; ++o) k *= 0.75f;
-  return k;
+  return 1.0f / (k * k);
 }
 
 // c = g(|Scharr(smoothed)|^2 / k^2) of the vector at `row` into `out`, with the same columns of the
 // smoothed rows above and below (reflected at the borders) at `up` and `down`. The margins of the rows
 // hold their reflected borders.
 INLINE void conductivity_in_rows(__global const float* up, __global const float* row, __global const float* down,
-                                 float k, int diffusivity, __global float* out) {
+                                 float inverse_k2, int diffusivity, __global float* out) {
   floatv dx, dy;
   scharr_in_rows(up, row, down, &dx, &dy);
-  store(conductivity_of(dx * dx + dy * dy, k, diffusivity), out);
+  store(conductivity_of(dx * dx + dy * dy, inverse_k2, diffusivity), out);
+}
+
+INLINE void conductivity_row_of(__global const float* up, __global const float* row, __global const float* down,
+                                int width, float inverse_k2, int diffusivity, __global float* out) {
+  for (int x = 0; x < width; x += VECTOR_WIDTH) {
+    conductivity_in_rows(up + x, row + x, down + x, inverse_k2, diffusivity, out + x);
+  }
+}
+
+// A row of conductivities (pixel 0 of the rows), with a loop of its own per diffusivity, whose switch
+// read per vector costs about as much as g() itself.
+INLINE void conductivity_row(__global const float* up, __global const float* row, __global const float* down,
+                             int width, float inverse_k2, int diffusivity, __global float* out) {
+  switch (diffusivity) {
+    case DIFFUSIVITY_G1: conductivity_row_of(up, row, down, width, inverse_k2, DIFFUSIVITY_G1, out); break;
+    case DIFFUSIVITY_WEICKERT: conductivity_row_of(up, row, down, width, inverse_k2, DIFFUSIVITY_WEICKERT, out); break;
+    case DIFFUSIVITY_CHARBONNIER:
+      conductivity_row_of(up, row, down, width, inverse_k2, DIFFUSIVITY_CHARBONNIER, out);
+      break;
+    default: conductivity_row_of(up, row, down, width, inverse_k2, DIFFUSIVITY_G2, out); break;
+  }
 }
 
 // The conductivity image of a level.
@@ -42,7 +64,7 @@ __kernel void conductivity(__global const float* smoothed, __global float* c, la
   const int y = get_global_id(1);
   if (x >= g.x || y >= g.y) return;
   conductivity_in_rows(smoothed + pixel_offset(g, x, reflect101_index(y - 1, g.y)), smoothed + pixel_offset(g, x, y),
-                       smoothed + pixel_offset(g, x, reflect101_index(y + 1, g.y)), octave_contrast(contrast, octave),
+                       smoothed + pixel_offset(g, x, reflect101_index(y + 1, g.y)), inverse_k2(contrast, octave),
                        diffusivity, c + pixel_offset(g, x, y));
 }
 
@@ -51,15 +73,25 @@ __kernel void conductivity(__global const float* smoothed, __global float* c, la
 // reference's order. `up` and `down` (and their conductivities) are the rows above and below, read only
 // where has_up and has_down say they exist; the neighbours beyond the left and right borders are read
 // from the row margins and discarded.
+// `masked` false promises that every lane has both its left and right neighbours in the row.
 INLINE void fed_step_in_row(__global const float* up, __global const float* row, __global const float* down,
                             __global const float* c_up, __global const float* c_row, __global const float* c_down,
-                            bool has_up, bool has_down, __global float* out, int x, int width, float half_tau) {
+                            bool has_up, bool has_down, __global float* out, int x, int width, float half_tau,
+                            bool masked) {
   const floatv v = load(row + x);
   const floatv ci = load(c_row + x);
-  const intv column = x + LANES;
-  const floatv zero = 0.0f;
-  floatv flux = select(zero, (ci + load(c_row + x + 1)) * (load(row + x + 1) - v), column + 1 < width);
-  flux += select(zero, (ci + load(c_row + x - 1)) * (load(row + x - 1) - v), column > 0);
+  const floatv right = (ci + load(c_row + x + 1)) * (load(row + x + 1) - v);
+  const floatv left = (ci + load(c_row + x - 1)) * (load(row + x - 1) - v);
+  floatv flux;
+  if (masked) {
+    const intv column = x + LANES;
+    const floatv zero = 0.0f;
+    flux = select(zero, right, column + 1 < width);
+    flux += select(zero, left, column > 0);
+  } else {
+    flux = right;
+    flux += left;
+  }
   if (has_down) flux += (ci + load(c_down + x)) * (load(down + x) - v);
   if (has_up) flux += (ci + load(c_up + x)) * (load(up + x) - v);
   store(v + half_tau * flux, out + x);
@@ -72,7 +104,33 @@ INLINE void fed_step_at(__global const float* src, __global float* dst, __global
   const int row = pixel_offset(g, 0, y);
   const int down = pixel_offset(g, 0, min(y + 1, g.y - 1));
   fed_step_in_row(src + up, src + row, src + down, c + up, c + row, c + down, y > 0, y + 1 < g.y, dst + row, x, g.x,
-                  half_tau);
+                  half_tau, true);
+}
+
+INLINE void fed_step_row_with(__global const float* up, __global const float* row, __global const float* down,
+                              __global const float* c_up, __global const float* c_row, __global const float* c_down,
+                              bool has_up, bool has_down, __global float* out, int width, float half_tau) {
+  fed_step_in_row(up, row, down, c_up, c_row, c_down, has_up, has_down, out, 0, width, half_tau, true);
+  int x = VECTOR_WIDTH;
+  for (; x + VECTOR_WIDTH < width; x += VECTOR_WIDTH) {
+    fed_step_in_row(up, row, down, c_up, c_row, c_down, has_up, has_down, out, x, width, half_tau, false);
+  }
+  for (; x < width; x += VECTOR_WIDTH) {
+    fed_step_in_row(up, row, down, c_up, c_row, c_down, has_up, has_down, out, x, width, half_tau, true);
+  }
+}
+
+// fed_step_in_row over a row (pixel 0 of the rows): the vectors between the first and the last, whose
+// lanes all have their left and right neighbours, without the masks, and the rows inside the image,
+// which have both vertical neighbours, with a loop of their own, so that the compiler drops the tests.
+INLINE void fed_step_row(__global const float* up, __global const float* row, __global const float* down,
+                         __global const float* c_up, __global const float* c_row, __global const float* c_down,
+                         bool has_up, bool has_down, __global float* out, int width, float half_tau) {
+  if (has_up && has_down) {
+    fed_step_row_with(up, row, down, c_up, c_row, c_down, true, true, out, width, half_tau);
+  } else {
+    fed_step_row_with(up, row, down, c_up, c_row, c_down, has_up, has_down, out, width, half_tau);
+  }
 }
 
 // One step over the image, one vector per work-item.
@@ -135,7 +193,7 @@ __kernel void smooth_and_diffuse_in_bands(__global const float* start, __global 
   __global float* c_ring = ring + 3 * (steps - 1) * g.z;
   __global float* smoothed_beyond = c_ring + c_rows * g.z;
   __global float* vertical = smoothed_beyond + 3 * g.z;
-  const float k = octave_contrast(contrast, octave);
+  const float inverse_k2_of_octave = inverse_k2(contrast, octave);
   // The first step's rows reach steps - 1 beyond the band, its conductivities one more, and the smoothed
   // rows those read one more again.
   const int c_end = min(g.y, y_end + steps);
@@ -153,10 +211,7 @@ __kernel void smooth_and_diffuse_in_bands(__global const float* start, __global 
       __global const float* row = band_or_ring_row(smoothed, smoothed_beyond, g, c_next, y_begin, y_end);
       __global const float* down =
           band_or_ring_row(smoothed, smoothed_beyond, g, reflect101_index(c_next + 1, g.y), y_begin, y_end);
-      __global float* out = c_ring + (c_next % c_rows) * g.z;
-      for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
-        conductivity_in_rows(up + x, row + x, down + x, k, diffusivity, out + x);
-      }
+      conductivity_row(up, row, down, g.x, inverse_k2_of_octave, diffusivity, c_ring + (c_next % c_rows) * g.z);
     }
     for (int j = 0; j < steps; ++j) {
       const int y = t - j;
@@ -175,9 +230,7 @@ __kernel void smooth_and_diffuse_in_bands(__global const float* start, __global 
       __global const float* c_row = c_ring + (y % c_rows) * g.z;
       __global const float* c_down = c_ring + (down % c_rows) * g.z;
       const float half_tau = half_taus[first + j];
-      for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
-        fed_step_in_row(src_up, src, src_down, c_up, c_row, c_down, y > 0, y + 1 < g.y, out, x, g.x, half_tau);
-      }
+      fed_step_row(src_up, src, src_down, c_up, c_row, c_down, y > 0, y + 1 < g.y, out, g.x, half_tau);
     }
   }
 }
