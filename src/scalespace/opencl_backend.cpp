@@ -131,10 +131,13 @@ class OpenClBackend final : public ScaleSpaceBackend {
  public:
   explicit OpenClBackend(const OpenClOptions& options)
       : device_(opencl::DeviceContext::acquire(options)), kernels_(device_->program()) {
-    cl_int status = CL_SUCCESS;
-    queue_ = opencl::Queue(
-        clCreateCommandQueue(device_->context(), device_->device().id, CL_QUEUE_PROFILING_ENABLE, &status));
-    check(status, "clCreateCommandQueue(" + device_->device().describe() + ")");
+    for (opencl::Queue* queue : {&queue_, &response_queue_}) {
+      cl_int status = CL_SUCCESS;
+      *queue = opencl::Queue(
+          clCreateCommandQueue(device_->context(), device_->device().id, CL_QUEUE_PROFILING_ENABLE, &status));
+      check(status, "clCreateCommandQueue(" + device_->device().describe() + ")");
+    }
+    active_queue_ = queue_.get();
     // Work-groups of 8 rows of 128 pixels (32 x 8 work-items of float4 on a GPU, the common choice there;
     // on PoCL the fastest measured), fewer rows where a device allows fewer work-items.
     vector_width_ = opencl::kernel_vector_width(device_->device());
@@ -144,6 +147,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
   }
 
   ~OpenClBackend() override {
+    if (response_queue_) clFinish(response_queue_.get());
     if (!queue_) return;
     for (const Mapping& m : mappings_) clEnqueueUnmapMemObject(queue_.get(), m.buffer, m.pointer, 0, nullptr, nullptr);
     clFinish(queue_.get());  // pending transfers write into host memory owned by this object
@@ -165,9 +169,12 @@ class OpenClBackend final : public ScaleSpaceBackend {
     try {
       enqueue_computation(plan, image);
       check(clFinish(queue_.get()), "clFinish");
+      check(clFinish(response_queue_.get()), "clFinish(responses)");
       add_event_times(times);
     } catch (...) {
+      active_queue_ = queue_.get();
       clFinish(queue_.get());
+      clFinish(response_queue_.get());
       events_.clear();
       counts_.assign(plan.level_count(), 0);
       throw;
@@ -499,7 +506,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           "clEnqueueReadBuffer(contrast factor)");
     events_.push_back({&StageTimes::contrast, opencl::Event(read)});
     counts_.assign(plan.level_count(), 0);
-    check(clEnqueueReadBuffer(queue_.get(), counters_.get(), CL_FALSE, 0, sizeof(cl_uint) * plan.level_count(),
+    check(clEnqueueReadBuffer(response_queue_.get(), counters_.get(), CL_FALSE, 0, sizeof(cl_uint) * plan.level_count(),
                               counts_.data(), 0, nullptr, &read),
           "clEnqueueReadBuffer(candidate counters)");
     events_.push_back({&StageTimes::candidates, opencl::Event(read)});
@@ -591,7 +598,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
                const std::size_t* local) {
     cl_event event = nullptr;
     check_kernel_call(
-        clEnqueueNDRangeKernel(queue_.get(), kernel, dimensions, nullptr, global, local, 0, nullptr, &event),
+        clEnqueueNDRangeKernel(active_queue_, kernel, dimensions, nullptr, global, local, 0, nullptr, &event),
         "clEnqueueNDRangeKernel", kernel);
     events_.push_back({stage, opencl::Event(event)});
   }
@@ -676,9 +683,20 @@ class OpenClBackend final : public ScaleSpaceBackend {
            1);
   }
 
+  // The response of level i and its candidates on response_queue_, after the last command so far on
+  // queue_, which made the level's smoothed image: the device may compute them while it smooths and
+  // diffuses the next levels, which share no buffer with them.
+  void hessian(const ScaleSpacePlan& plan, std::size_t i) {
+    const cl_event smoothed = events_.back().event.get();
+    check(clEnqueueBarrierWithWaitList(response_queue_.get(), 1, &smoothed, nullptr), "clEnqueueBarrierWithWaitList");
+    active_queue_ = response_queue_.get();
+    enqueue_response(plan, i);
+    active_queue_ = queue_.get();
+  }
+
   // The response of level i from its smoothed image and its candidates: on CPU devices in one launch of
   // hessian_in_bands, elsewhere the first derivatives, the determinant and find_candidates.
-  void hessian(const ScaleSpacePlan& plan, std::size_t i) {
+  void enqueue_response(const ScaleSpacePlan& plan, std::size_t i) {
     const DeviceLevel& d = device_levels_[i];
     const LevelGeometry& g = plan.levels[i];
     const cl_int s = g.derivative_radius;
@@ -785,6 +803,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
   std::shared_ptr<const opencl::DeviceContext> device_;
   Kernels kernels_;
   opencl::Queue queue_;
+  opencl::Queue response_queue_;
+  cl_command_queue active_queue_ = nullptr;  // where enqueue() puts its commands: one of the two
   int vector_width_ = 4;
   std::size_t row_group_width_ = 32;
   std::size_t group_height_ = 8;
