@@ -31,6 +31,22 @@ BackendKind parse_backend(std::string_view name) {
                               "' (expected reference, cpu, opencl or auto)");
 }
 
+std::string_view to_string(OpenClSchedule schedule) {
+  switch (schedule) {
+    case OpenClSchedule::Auto: return "auto";
+    case OpenClSchedule::Bands: return "bands";
+    case OpenClSchedule::WholeImage: return "images";
+  }
+  return "unknown";
+}
+
+OpenClSchedule parse_opencl_schedule(std::string_view name) {
+  for (OpenClSchedule schedule : {OpenClSchedule::Auto, OpenClSchedule::Bands, OpenClSchedule::WholeImage}) {
+    if (name == to_string(schedule)) return schedule;
+  }
+  throw std::invalid_argument("unknown OpenCL schedule '" + std::string(name) + "' (expected auto, bands or images)");
+}
+
 std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind, const OpenClOptions& opencl) {
   switch (kind) {
     case BackendKind::Reference: return make_reference_backend();

@@ -143,7 +143,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     vector_width_ = opencl::kernel_vector_width(device_->device());
     row_group_width_ = kRowGroupPixels / static_cast<std::size_t>(vector_width_);
     group_height_ = std::clamp<std::size_t>(device_->device().max_work_group_size / kGroupWidth, 1, 8);
-    in_bands_ = !device_->device().is_gpu();
+    in_bands_ = options.schedule == OpenClSchedule::Bands ||
+                (options.schedule == OpenClSchedule::Auto && !device_->device().is_gpu());
   }
 
   ~OpenClBackend() override {
@@ -157,7 +158,9 @@ class OpenClBackend final : public ScaleSpaceBackend {
   OpenClBackend& operator=(const OpenClBackend&) = delete;
 
   BackendKind kind() const override { return BackendKind::OpenCL; }
-  std::string description() const override { return "opencl on " + device_->device().describe(); }
+  std::string description() const override {
+    return "opencl on " + device_->device().describe() + (in_bands_ ? ", bands of rows" : ", whole-image passes");
+  }
 
   using ScaleSpaceBackend::compute;
   // Finds the candidates only after all levels: never calls early.ready.
@@ -809,8 +812,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
   std::size_t row_group_width_ = 32;
   std::size_t group_height_ = 8;
   // Whether the stages run a work-item per band of rows (the *_in_bands kernels), each band's passes in
-  // its core's cache: on devices whose work-groups are threads of a CPU. A GPU runs a launch per pass
-  // over the whole image, a vector per work-item.
+  // its core's cache (OpenClSchedule::Bands), or a launch per pass over the whole image, a vector per
+  // work-item (WholeImage).
   bool in_bands_ = false;
 
   std::optional<ScaleSpacePlan> prepared_;

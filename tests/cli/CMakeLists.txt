@@ -43,6 +43,10 @@ add_test(NAME cli.detect.opencl COMMAND ${kazeslam_cli} detect ${graf1} --backen
 set_tests_properties(cli.detect.opencl PROPERTIES
   PASS_REGULAR_EXPRESSION "\"keypoints\":[1-9][0-9]*.*\"backend\":\"opencl\"|no OpenCL platform")
 
+add_test(NAME cli.detect.unknown_opencl_schedule COMMAND ${kazeslam_cli} detect ${graf1} --backend opencl --opencl-schedule tiles)
+set_tests_properties(cli.detect.unknown_opencl_schedule PROPERTIES
+  PASS_REGULAR_EXPRESSION "kazeslam: error: unknown OpenCL schedule 'tiles' \\(expected auto, bands or images\\)")
+
 add_test(NAME cli.detect.opencl_band_count_does_not_matter COMMAND ${CMAKE_COMMAND}
   -DKAZESLAM=$<TARGET_FILE:kazeslam> -DIMAGE=${graf1} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/opencl_band_count
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_opencl_band_count.cmake)

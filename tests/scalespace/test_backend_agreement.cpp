@@ -6,6 +6,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kazeslam/scalespace/detector.hpp"
@@ -19,24 +20,37 @@ namespace {
 
 struct AgreementCase {
   BackendKind backend;
+  OpenClSchedule schedule;  // for opencl
   std::string name;
   DetectorOptions options;
   std::function<cv::Mat()> image;
   std::size_t minimum_keypoints;
 };
 
-void PrintTo(const AgreementCase& c, std::ostream* os) { *os << to_string(c.backend) << "/" << c.name; }
+// "cpu", "opencl_bands", "opencl_images"
+std::string backend_name(const AgreementCase& c) {
+  std::string name(to_string(c.backend));
+  if (c.backend == BackendKind::OpenCL) name.append("_").append(to_string(c.schedule));
+  return name;
+}
+
+void PrintTo(const AgreementCase& c, std::ostream* os) { *os << backend_name(c) << "/" << c.name; }
 
 std::vector<AgreementCase> agreement_cases() {
   std::vector<AgreementCase> cases;
-  for (BackendKind backend : {BackendKind::Cpu, BackendKind::OpenCL}) {
-    cases.push_back({backend, "graf", {}, test::graf_640x480, 100});
+  // Both OpenCL schedules on whatever device there is: each device kind runs one of them by default.
+  const std::pair<BackendKind, OpenClSchedule> backends[] = {{BackendKind::Cpu, OpenClSchedule::Auto},
+                                                             {BackendKind::OpenCL, OpenClSchedule::Bands},
+                                                             {BackendKind::OpenCL, OpenClSchedule::WholeImage}};
+  for (const auto& [backend, schedule] : backends) {
+    cases.push_back({backend, schedule, "graf", {}, test::graf_640x480, 100});
     for (Diffusivity d : {Diffusivity::PeronaMalikG1, Diffusivity::PeronaMalikG2, Diffusivity::Weickert,
                           Diffusivity::Charbonnier}) {
       DetectorOptions options;
       options.diffusivity = d;
       options.border_margin = 0.0f;
-      cases.push_back({backend, std::string(to_string(d)), options, [] { return test::textured_image(331, 247); }, 10});
+      cases.push_back(
+          {backend, schedule, std::string(to_string(d)), options, [] { return test::textured_image(331, 247); }, 10});
     }
     DetectorOptions other;
     other.octaves = 3;
@@ -48,7 +62,7 @@ std::vector<AgreementCase> agreement_cases() {
     other.border_margin = 2.0f;
     other.contrast_percentile = 0.5f;
     other.contrast_bins = 1000;
-    cases.push_back({backend, "other_options", other, [] { return test::textured_image(256, 200); }, 1});
+    cases.push_back({backend, schedule, "other_options", other, [] { return test::textured_image(256, 200); }, 1});
   }
   return cases;
 }
@@ -60,7 +74,9 @@ TEST_P(BackendAgreement, MatchesReference) {
   if (c.backend == BackendKind::OpenCL) KAZESLAM_SKIP_WITHOUT_OPENCL();
   const cv::Mat image = c.image();
   KAZESLAM_SKIP_IF_MISSING(image, test::opencv_samples_dir() / "graf1.png");
-  Detector fast(c.options, c.backend, 2);
+  OpenClOptions opencl;
+  opencl.schedule = c.schedule;
+  Detector fast(c.options, c.backend, 2, opencl);
   fast.keep_levels(true);
   Detector reference(c.options, BackendKind::Reference, 1);
   const Keypoints a = fast.detect(image);
@@ -72,7 +88,7 @@ TEST_P(BackendAgreement, MatchesReference) {
 
 INSTANTIATE_TEST_SUITE_P(FastBackends, BackendAgreement, ::testing::ValuesIn(agreement_cases()),
                          [](const auto& test_info) {
-                           return std::string(to_string(test_info.param.backend)) + "_" + test_info.param.name;
+                           return backend_name(test_info.param) + "_" + test_info.param.name;
                          });
 
 }  // namespace

@@ -40,6 +40,15 @@ std::filesystem::path fresh_directory(const std::string& name) {
   return dir;
 }
 
+// Both schedules, whatever the device: each kind of device runs one of them by default.
+constexpr OpenClSchedule kSchedules[] = {OpenClSchedule::Bands, OpenClSchedule::WholeImage};
+
+OpenClOptions with_schedule(OpenClSchedule schedule) {
+  OpenClOptions options;
+  options.schedule = schedule;
+  return options;
+}
+
 // Kernels wider than a vector of pixels and than the level itself take the lane-by-lane border path.
 TEST(OpenClBackend, KernelsWiderThanTheImageMatchReference) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
@@ -48,14 +57,37 @@ TEST(OpenClBackend, KernelsWiderThanTheImageMatchReference) {
   options.sigma0 = 4.0f;
   options.derivative_factor = 6.0f;
   options.border_margin = 0.0f;
-  for (const cv::Size size : {cv::Size(61, 45), cv::Size(23, 17)}) {
-    const cv::Mat image = test::textured_image(size.width, size.height);
-    Detector opencl(options, BackendKind::OpenCL, 1);
-    Detector reference(options, BackendKind::Reference, 1);
-    const Keypoints a = opencl.detect(image);
-    const Keypoints b = reference.detect(image);
-    expect_levels_agree(opencl, reference);
-    expect_keypoints_agree(a, b);
+  for (const OpenClSchedule schedule : kSchedules) {
+    for (const cv::Size size : {cv::Size(61, 45), cv::Size(23, 17)}) {
+      SCOPED_TRACE(std::string(to_string(schedule)) + " " + std::to_string(size.width) + "x" +
+                   std::to_string(size.height));
+      const cv::Mat image = test::textured_image(size.width, size.height);
+      Detector opencl(options, BackendKind::OpenCL, 1, with_schedule(schedule));
+      Detector reference(options, BackendKind::Reference, 1);
+      const Keypoints a = opencl.detect(image);
+      const Keypoints b = reference.detect(image);
+      expect_levels_agree(opencl, reference);
+      expect_keypoints_agree(a, b);
+    }
+  }
+}
+
+// The schedules compute the same arithmetic in the same order: the same keypoints bit for bit, and
+// the same level images.
+TEST(OpenClBackend, TheTwoSchedulesGiveTheSameResults) {
+  KAZESLAM_SKIP_WITHOUT_OPENCL();
+  const cv::Mat image = test::textured_image(640, 480);
+  Detector bands({}, BackendKind::OpenCL, 1, with_schedule(OpenClSchedule::Bands));
+  Detector images({}, BackendKind::OpenCL, 1, with_schedule(OpenClSchedule::WholeImage));
+  const Keypoints a = bands.detect(image);
+  const Keypoints b = images.detect(image);
+  EXPECT_FALSE(a.empty());
+  EXPECT_TRUE(identical(a, b)) << a.size() << " keypoints in bands, " << b.size() << " in whole-image passes";
+  for (std::size_t i = 0; i < bands.plan()->level_count(); ++i) {
+    EXPECT_EQ(cv::norm(bands.backend().level(i).evolved, images.backend().level(i).evolved, cv::NORM_INF), 0.0)
+        << "level " << i;
+    EXPECT_EQ(cv::norm(bands.backend().level(i).response, images.backend().level(i).response, cv::NORM_INF), 0.0)
+        << "level " << i;
   }
 }
 
@@ -92,43 +124,61 @@ TEST(OpenClBackend, TwoDetectorsSharingADeviceAgree) {
 
 TEST(OpenClBackend, TinyAndFlatImagesGiveNoKeypoints) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
-  Detector detector({}, BackendKind::OpenCL, 1);
-  for (int size : {1, 2, 3, 7}) {
-    cv::Mat1b image(size, size);
-    cv::randu(image, 0, 255);
-    EXPECT_TRUE(detector.detect(image).empty()) << size << "x" << size;
-  }
-  EXPECT_TRUE(detector.detect(cv::Mat1b(64, 96, uchar{128})).empty());
-  EXPECT_FLOAT_EQ(detector.backend().contrast_factor(), 0.03f);
+  for (const OpenClSchedule schedule : kSchedules) {
+    SCOPED_TRACE(to_string(schedule));
+    Detector detector({}, BackendKind::OpenCL, 1, with_schedule(schedule));
+    for (int size : {1, 2, 3, 7}) {
+      cv::Mat1b image(size, size);
+      cv::randu(image, 0, 255);
+      EXPECT_TRUE(detector.detect(image).empty()) << size << "x" << size;
+    }
+    EXPECT_TRUE(detector.detect(cv::Mat1b(64, 96, uchar{128})).empty());
+    EXPECT_FLOAT_EQ(detector.backend().contrast_factor(), 0.03f);
 
-  DetectorOptions no_border;
-  no_border.border_margin = 0.0f;
-  Detector opencl(no_border, BackendKind::OpenCL, 1);
-  Detector reference(no_border, BackendKind::Reference, 1);
-  cv::Mat1b image(7, 9, uchar{0});
-  image(3, 4) = 255;
-  expect_keypoints_agree(opencl.detect(image), reference.detect(image));
-  expect_levels_agree(opencl, reference);
+    DetectorOptions no_border;
+    no_border.border_margin = 0.0f;
+    Detector opencl(no_border, BackendKind::OpenCL, 1, with_schedule(schedule));
+    Detector reference(no_border, BackendKind::Reference, 1);
+    cv::Mat1b image(7, 9, uchar{0});
+    image(3, 4) = 255;
+    expect_keypoints_agree(opencl.detect(image), reference.detect(image));
+    expect_levels_agree(opencl, reference);
+  }
 }
 
 TEST(OpenClBackend, StageTimesComeFromTheDevice) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
-  Detector detector({}, BackendKind::OpenCL, 1);
-  detector.detect(test::textured_image(320, 240));
-  const StageTimes& t = detector.last_times();
-  EXPECT_GT(t.contrast, 0.0);
-  EXPECT_GT(t.smoothing, 0.0);
-  // On CPU devices the FED's bands compute the conductivities, which count as diffusion.
-  if (opencl::select_device("").is_gpu()) {
-    EXPECT_GT(t.conductivity, 0.0);
-  } else {
-    EXPECT_EQ(t.conductivity, 0.0);
+  for (const OpenClSchedule schedule : kSchedules) {
+    SCOPED_TRACE(to_string(schedule));
+    Detector detector({}, BackendKind::OpenCL, 1, with_schedule(schedule));
+    detector.detect(test::textured_image(320, 240));
+    const StageTimes& t = detector.last_times();
+    EXPECT_GT(t.contrast, 0.0);
+    EXPECT_GT(t.smoothing, 0.0);
+    // In bands the FED's wavefront computes the conductivities, which count as diffusion.
+    if (schedule == OpenClSchedule::Bands) {
+      EXPECT_EQ(t.conductivity, 0.0);
+    } else {
+      EXPECT_GT(t.conductivity, 0.0);
+    }
+    EXPECT_GT(t.diffusion, 0.0);
+    EXPECT_GT(t.hessian, 0.0);
+    EXPECT_GT(t.candidates, 0.0);
+    EXPECT_EQ(detector.backend_kind(), BackendKind::OpenCL);
+    EXPECT_EQ(detector.backend_description().rfind("opencl on ", 0), 0u) << detector.backend_description();
   }
-  EXPECT_GT(t.diffusion, 0.0);
-  EXPECT_GT(t.hessian, 0.0);
-  EXPECT_GT(t.candidates, 0.0);
-  EXPECT_EQ(detector.backend_kind(), BackendKind::OpenCL);
-  EXPECT_EQ(detector.backend_description().rfind("opencl on ", 0), 0u) << detector.backend_description();
+}
+
+TEST(OpenClBackend, AnUnknownScheduleGivesAClearError) {
+  EXPECT_EQ(parse_opencl_schedule("bands"), OpenClSchedule::Bands);
+  EXPECT_EQ(parse_opencl_schedule("images"), OpenClSchedule::WholeImage);
+  EXPECT_EQ(parse_opencl_schedule("auto"), OpenClSchedule::Auto);
+  try {
+    parse_opencl_schedule("tiles");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "unknown OpenCL schedule 'tiles' (expected auto, bands or images)");
+  }
 }
 
 TEST(OpenClProgramCache, ACorruptEntryIsRebuilt) {

@@ -22,6 +22,7 @@ struct DetectArgs {
   std::string image = std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png";
   std::string backend = "cpu";
   std::string device;
+  std::string opencl_schedule = "auto";
   int threads = 0;
   int width = 0;
   int height = 0;
@@ -67,6 +68,7 @@ void run(const DetectArgs& args) {
   const scalespace::BackendKind backend = scalespace::parse_backend(args.backend);
   scalespace::OpenClOptions opencl;
   opencl.device = args.device;
+  opencl.schedule = scalespace::parse_opencl_schedule(args.opencl_schedule);
   scalespace::Detector detector(args.detector.finish(), backend, args.threads, opencl);
   const std::string resolved(scalespace::to_string(detector.backend_kind()));
 
@@ -118,6 +120,10 @@ void add_detect_command(CLI::App& app) {
   cmd->add_option("--device", args->device,
                   "OpenCL device: INDEX (as clinfo -l lists them) or part of its name; default "
                   "$KAZESLAM_OPENCL_DEVICE, else the first GPU, else the first device");
+  cmd->add_option("--opencl-schedule", args->opencl_schedule,
+                  "auto (bands on CPU devices, images elsewhere) | bands (a work-item per band of rows) | images "
+                  "(a launch per pass over the whole image)")
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--width", args->width, "Resize (area) to this width first");
   cmd->add_option("--height", args->height, "Resize (area) to this height first");

@@ -62,6 +62,17 @@ std::string_view to_string(BackendKind kind);
 BackendKind parse_backend(std::string_view name);
 
 // Where the opencl backend runs.
+// How the opencl backend schedules its kernels. Auto: by the kind of device, Bands on CPU devices and
+// WholeImage elsewhere. Bands: a work-item per band of rows that runs a level's passes as row wavefronts
+// in its core's cache (the cpu backend's scheme). WholeImage: a launch per pass over the whole image, a
+// vector per work-item (the GPU's). Both compute the same arithmetic; forcing one serves tests and
+// benchmarks.
+enum class OpenClSchedule { Auto, Bands, WholeImage };
+
+std::string_view to_string(OpenClSchedule schedule);
+// "auto" | "bands" | "images"; throws std::invalid_argument otherwise.
+OpenClSchedule parse_opencl_schedule(std::string_view name);
+
 struct OpenClOptions {
   // A device INDEX (platforms in order, then their devices: the order of `clinfo -l`) or a
   // case-insensitive substring of the device or platform name. Empty: $KAZESLAM_OPENCL_DEVICE, and
@@ -71,6 +82,7 @@ struct OpenClOptions {
   // ~/.cache/kazeslam/opencl). A stale or corrupt entry is rebuilt.
   std::filesystem::path program_cache_dir;
   bool cache_programs = true;
+  OpenClSchedule schedule = OpenClSchedule::Auto;
 };
 
 // What a caller can do with the candidates of the finer levels while the coarser ones are computed: a
