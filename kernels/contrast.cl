@@ -42,7 +42,9 @@ __kernel void gradient_magnitude_in_bands(__global const float* input, __global 
   uintv m = 0;
   int next = max(0, y_begin - 1);  // the next row of the Gaussian to compute
   for (int y = y_begin; y < y_end; ++y) {
-    for (; next <= min(g.y - 1, y + 1); ++next) gaussian_row(input, g, next, weights, radius, vertical, ring + (next % 3) * g.z);
+    for (; next <= min(g.y - 1, y + 1); ++next) {
+      gaussian_row(input, g, next, weights, radius, vertical, ring + (next % 3) * g.z);
+    }
     __global const float* up = ring + (reflect101_index(y - 1, g.y) % 3) * g.z;
     __global const float* row = ring + (y % 3) * g.z;
     __global const float* down = ring + (reflect101_index(y + 1, g.y) % 3) * g.z;

@@ -73,8 +73,9 @@ __kernel void hessian_determinant(__global const float* derivatives, __global fl
 // the work-item: they stay in the core's cache. Every row a response row reads, reflected or not, lies
 // within s rows of it, so the ring holds them all. The band's response rows go to `response`; the row
 // above the band and the row below it, which the candidate test of the band's first and last rows reads,
-// are computed too, into rows of their own. Candidates as find_candidates, with the same arguments. `rings` holds 2 (2 s + 1) + 2 rows of the level's pitch per band. A band
-// computes the rows beyond its own with the same instructions as its neighbour.
+// are computed too, into rows of their own. Candidates as find_candidates, with the same arguments.
+// `rings` holds 2 (2 s + 1) + 2 rows of the level's pitch per band. A band computes the rows beyond its
+// own with the same instructions as its neighbour.
 __kernel void hessian_in_bands(__global const float* smoothed, __global float* response, __global float* rings,
                                layout_t g, int s, float edge, float centre, float scale, int bands, int border,
                                float threshold, __global uint* counters, int level, __global int* candidates,
@@ -96,7 +97,9 @@ __kernel void hessian_in_bands(__global const float* smoothed, __global float* r
       __global const float* down = smoothed + pixel_offset(g, 0, reflect101_index(next + s, g.y));
       __global float* lx_row = lx + (next % ring_rows) * g.z;
       __global float* ly_row = ly + (next % ring_rows) * g.z;
-      for (int x = 0; x < g.x; x += VECTOR_WIDTH) first_derivatives_at(up, row, down, x, s, edge, centre, lx_row, ly_row);
+      for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
+        first_derivatives_at(up, row, down, x, s, edge, centre, lx_row, ly_row);
+      }
       extend_row(lx_row, g.x, BORDER_REFLECT101, s);
       extend_row(ly_row, g.x, BORDER_REFLECT101, s);
     }

@@ -1,5 +1,8 @@
-// The opencl backend: the plan executed by the kernels of kernels/*.cl on one OpenCL device, through one
-// in-order queue per backend. Every stage runs on the device with no host round trip in between: the
+// The opencl backend: the plan executed by the kernels of kernels/*.cl on one OpenCL device, through two
+// in-order queues per backend: one smooths and diffuses the levels in turn, the other computes each
+// level's response and candidates once its smoothed image exists. The schedule (OpenClSchedule) is a
+// work-item per band of rows on CPU devices, a launch per pass over the whole image on GPUs; both
+// compute the same arithmetic. Every stage runs on the device with no host round trip in between: the
 // input goes up once, and after the last level one synchronisation brings back the contrast factor and
 // the candidate counts, then a second one the candidates of each level with their responses and
 // sub-pixel offsets (only they; the host sorts them into raster order). The level images stay on the
@@ -9,8 +12,8 @@
 // host's memory (PoCL, integrated GPUs) a map is free, elsewhere it is the transfer a read would be.
 // They stay mapped until the next compute(), which unmaps them before its kernels write.
 //
-// Stage times are the durations of the device commands from profiling events; the upload counts as
-// smoothing, the transfers and the host sort as candidates.
+// Stage times are the durations of the device commands from profiling events (commands of the two
+// queues may overlap); the upload counts as smoothing, the transfers and the host sort as candidates.
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -274,8 +277,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_step, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands, gradient_magnitude_in_bands,
-        magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
+        fed_step, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands,
+        gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
   };
 
   struct DeviceLevel {
@@ -286,8 +289,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     cl_uint candidate_first = 0;
     cl_uint candidate_capacity = 0;
     cl_int first_half_tau = 0;  // the level's FED steps in half_taus_
-    cl_int fed_bands = 0;  // where in_bands_, the bands of smooth_and_diffuse_in_bands and hessian_in_bands
-    cl_int hessian_bands = 0;
+    cl_int fed_bands = 0;      // where in_bands_, the bands of smooth_and_diffuse_in_bands
+    cl_int hessian_bands = 0;  // and of hessian_in_bands
     bool exact_halving = false;  // levels that start an octave: a 2x2 mean, or the taps in area_table_
     cl_int area_x_spans = 0;
     cl_int area_y_spans = 0;
@@ -336,8 +339,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
       fed_scratch_ = buffer(full.bytes(), "FED step image");
       conductivity_ = buffer(full.bytes(), "conductivity");
       derivatives_ = buffer(2 * full.bytes(), "Hessian first derivatives");
+      contrast_smoothed_ = buffer(full.bytes(), "contrast image");
     }
-    if (!in_bands_) contrast_smoothed_ = buffer(full.bytes(), "contrast image");
     magnitude_ = buffer(full.bytes(), "gradient magnitude");
 
     const auto bins = static_cast<std::size_t>(plan.options.contrast_bins);
@@ -697,8 +700,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     active_queue_ = queue_.get();
   }
 
-  // The response of level i from its smoothed image and its candidates: on CPU devices in one launch of
-  // hessian_in_bands, elsewhere the first derivatives, the determinant and find_candidates.
+  // The response of level i from its smoothed image and its candidates: in bands one launch of
+  // hessian_in_bands, in whole-image passes the first derivatives, the determinant and find_candidates.
   void enqueue_response(const ScaleSpacePlan& plan, std::size_t i) {
     const DeviceLevel& d = device_levels_[i];
     const LevelGeometry& g = plan.levels[i];
@@ -820,7 +823,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
   opencl::Buffer base_weights_, unit_weights_;
   cl_int base_radius_ = 0;
   cl_int unit_radius_ = 0;
-  opencl::Buffer input_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, derivatives_, contrast_smoothed_, magnitude_;
+  opencl::Buffer input_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, derivatives_, contrast_smoothed_,
+      magnitude_;
   opencl::Buffer column_max_, max_bits_, partial_histograms_, histogram_, contrast_buffer_;
   cl_int histogram_groups_ = 1;
   opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_, hessian_rings_;

@@ -1,10 +1,9 @@
-# On PoCL's CPU device the FED and the Gaussians of each level run in bands of rows, as many as the
-# device's compute units ask for (the FED's and the Hessian's from the model of band_count.hpp); the keypoints must not
-# depend on that. PoCL takes its compute units
-# from the environment, read once per process (POCL_MAX_PTHREAD_COUNT in PoCL 3, POCL_CPU_MAX_CU_NUM
-# since PoCL 4), hence one process per count: 1 (one band per level), 2 and 3 (2, 3, 4 or 6 bands). The
-# device's description in the output says that the count took effect. Skips where no OpenCL platform
-# exists.
+# On PoCL's CPU device every stage of each level runs in bands of rows, as many as the device's compute
+# units ask for (those of the FED and the Hessian from the model of band_count.hpp); the keypoints must
+# not depend on that. PoCL takes its compute units from the environment, read once per process
+# (POCL_MAX_PTHREAD_COUNT in PoCL 3, POCL_CPU_MAX_CU_NUM since PoCL 4), hence one process per count: 1,
+# 2 and 3. The device's description in the output says that the count took effect. Skips where no
+# OpenCL platform exists.
 #   cmake -DKAZESLAM=<kazeslam> -DIMAGE=<image> -DOUT=<dir> -P check_opencl_band_count.cmake
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
@@ -22,7 +21,8 @@ foreach(units 1 2 3)
     message(FATAL_ERROR "kazeslam detect --backend opencl with ${units} compute units failed: ${err}")
   endif()
   if(NOT out MATCHES "CPU, ${units} compute units")
-    message(FATAL_ERROR "not a CPU device with ${units} compute units, as POCL_MAX_PTHREAD_COUNT and POCL_CPU_MAX_CU_NUM asked: ${out}")
+    message(FATAL_ERROR "not a CPU device with ${units} compute units, as POCL_MAX_PTHREAD_COUNT and "
+                        "POCL_CPU_MAX_CU_NUM asked: ${out}")
   endif()
 endforeach()
 file(STRINGS ${OUT}/units1.csv lines)
