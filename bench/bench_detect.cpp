@@ -1,6 +1,6 @@
-// Detector throughput: kazeslam's reference, cpu and opencl backends against OpenCV's AKAZE (on the CPU
-// and through OpenCL), FAST and ORB on the same image, at four sizes, in one binary so that ratios come
-// from one run. Each kazeslam benchmark also reports its per-stage times (median-free means over the
+// Detector throughput: kazeslam's reference, cpu and opencl backends (the opencl one also with each of
+// its schedules forced) against OpenCV's AKAZE (on the CPU and through OpenCL), FAST and ORB on the same
+// image, at four sizes, in one binary so that ratios come from one run. Each kazeslam benchmark also reports its per-stage times (median-free means over the
 // iterations) as counters, in milliseconds; for opencl they are the device's kernel times from profiling
 // events. OpenCV's OpenCL path uses a CPU device such as PoCL's only when OPENCV_OPENCL_DEVICE=:CPU: is
 // set before the program starts; otherwise its cv::UMat runs on the CPU path, which the label says.
@@ -24,6 +24,8 @@
 namespace {
 
 using kazeslam::scalespace::BackendKind;
+using kazeslam::scalespace::OpenClOptions;
+using kazeslam::scalespace::OpenClSchedule;
 
 struct Size {
   int width;
@@ -56,11 +58,12 @@ void set_size_label(benchmark::State& state, const cv::Mat& image, std::size_t k
   state.SetLabel(std::to_string(image.cols) + "x" + std::to_string(image.rows) + (device.empty() ? "" : " ") + device);
 }
 
-void BM_Kazeslam(benchmark::State& state, BackendKind backend, int threads) {
+void BM_Kazeslam(benchmark::State& state, BackendKind backend, int threads,
+                 const OpenClOptions& opencl = {}) {
   const cv::Mat& image = image_of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   std::optional<kazeslam::scalespace::Detector> started;
   try {
-    started.emplace(kazeslam::scalespace::DetectorOptions{}, backend, threads);
+    started.emplace(kazeslam::scalespace::DetectorOptions{}, backend, threads, opencl);
   } catch (const std::runtime_error& e) {  // no OpenCL platform or device
     state.SkipWithError(e.what());
     return;
@@ -137,6 +140,13 @@ void register_all() {
   }
   // The device (PoCL: all cores) runs the scale space; the keypoint selection uses every core as well.
   add("opencl", [](benchmark::State& s) { BM_Kazeslam(s, BackendKind::OpenCL, 0); });
+  // Each schedule forced, whichever the device would take (bands on CPU devices, images on GPUs).
+  for (const OpenClSchedule schedule : {OpenClSchedule::Bands, OpenClSchedule::WholeImage}) {
+    OpenClOptions opencl;
+    opencl.schedule = schedule;
+    add("opencl/schedule:" + std::string(to_string(schedule)),
+        [opencl](benchmark::State& s) { BM_Kazeslam(s, BackendKind::OpenCL, 0, opencl); });
+  }
   add("opencv_akaze_opencl", BM_OpenCvOpenCl);
   add("opencv_fast", [](benchmark::State& s) { BM_OpenCv(s, cv::FastFeatureDetector::create(), 1); });
   add("opencv_orb", [](benchmark::State& s) { BM_OpenCv(s, cv::ORB::create(), 1); });
