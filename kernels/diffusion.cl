@@ -43,8 +43,8 @@ INLINE void conductivity_row_of(__global const float* up, __global const float* 
   }
 }
 
-// A row of conductivities (pixel 0 of the rows), with a loop of its own per diffusivity, whose switch
-// read per vector costs about as much as g() itself.
+// A row of conductivities (pixel 0 of the rows), with a loop of its own per diffusivity rather than the
+// switch read per vector (PoCL left it in the loop; on the cpu backend it cost about as much as g()).
 INLINE void conductivity_row(__global const float* up, __global const float* row, __global const float* down,
                              int width, float inverse_k2, int diffusivity, __global float* out) {
   switch (diffusivity) {
