@@ -16,6 +16,13 @@ typedef JOIN(float, VECTOR_WIDTH) floatv;
 typedef JOIN(int, VECTOR_WIDTH) intv;
 typedef JOIN(uint, VECTOR_WIDTH) uintv;
 #define load(p) JOIN(vload, VECTOR_WIDTH)(0, p)
+// The same load as the dereference of a vector type aligned to 4 bytes, which LLVM makes one unaligned
+// vector load. PoCL 3.1 compiled the Hessian's vload at offsets of +-s (a kernel argument) into pairs of
+// 8-byte loads: with this one `hessian_in_bands` takes 12% less time against `smooth_and_diffuse_in_bands`
+// in the same `perf record` runs. Elsewhere vload measured as fast or faster (the Gaussians 30% slower
+// with this one).
+typedef floatv __attribute__((aligned(4))) floatv_unaligned;
+#define load_unaligned(p) (*(__global const floatv_unaligned*)(p))
 // Stores of a work-item's vector to pixel x of a row, x a multiple of VECTOR_WIDTH: aligned (see
 // layout_t), so a plain vector store. PoCL 3.1 splits a vstore16 into three stores of 16, 16 and 32
 // bytes; the vector assignment is one.

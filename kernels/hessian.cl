@@ -2,19 +2,21 @@
 // of radius s, Reflect101 border: smoothing taps (edge, centre, edge) at (-s, 0, +s) and difference taps
 // (-1, +1) at (-s, +s), the weights of stages::derivative_smoothing_kernel. Each kernel below applies a
 // 2-D separable kernel directly, horizontal taps first and in the reference's order; the zero taps of
-// the reference add exact zeros. The margins of the inputs hold their reflected borders; `up`, `row` and
-// `down` point to the rows y - s, y, y + s (reflected at the borders): to the vector's pixels in dx_at,
-// smoothing_at and dy_at, to pixel 0 of the rows elsewhere.
+// the reference add exact zeros (their loads: load_unaligned, see common.cl). The margins of the inputs
+// hold their reflected borders; `up`, `row` and `down` point to the rows y - s, y, y + s (reflected at
+// the borders): to the vector's pixels in dx_at, smoothing_at and dy_at, to pixel 0 of the rows
+// elsewhere.
 
 // Horizontal difference, then vertical smoothing: Dx. Horizontal smoothing, then vertical difference: Dy.
 INLINE floatv dx_at(__global const float* up, __global const float* row, __global const float* down, int s, float edge,
                     float centre) {
-  return edge * (load(up + s) - load(up - s)) + centre * (load(row + s) - load(row - s)) +
-         edge * (load(down + s) - load(down - s));
+  return edge * (load_unaligned(up + s) - load_unaligned(up - s)) +
+         centre * (load_unaligned(row + s) - load_unaligned(row - s)) +
+         edge * (load_unaligned(down + s) - load_unaligned(down - s));
 }
 
 INLINE floatv smoothing_at(__global const float* row, int s, float edge, float centre) {
-  return edge * load(row - s) + centre * load(row) + edge * load(row + s);
+  return edge * load_unaligned(row - s) + centre * load_unaligned(row) + edge * load_unaligned(row + s);
 }
 
 INLINE floatv dy_at(__global const float* up, __global const float* down, int s, float edge, float centre) {
