@@ -1,9 +1,10 @@
 // Detector throughput: kazeslam's reference, cpu and opencl backends (the opencl one also with each of
 // its schedules forced) against OpenCV's AKAZE (on the CPU and through OpenCL), FAST and ORB on the same
-// image, at four sizes, in one binary so that ratios come from one run. Each kazeslam benchmark also reports its per-stage times (median-free means over the
-// iterations) as counters, in milliseconds; for opencl they are the device's kernel times from profiling
-// events. OpenCV's OpenCL path uses a CPU device such as PoCL's only when OPENCV_OPENCL_DEVICE=:CPU: is
-// set before the program starts; otherwise its cv::UMat runs on the CPU path, which the label says.
+// image, at four sizes, in one binary so that ratios come from one run. Each kazeslam benchmark also
+// reports its per-stage times (median-free means over the iterations) as counters, in milliseconds; for
+// opencl they are the device's kernel times from profiling events. OpenCV's OpenCL path uses a CPU
+// device such as PoCL's only when OPENCV_OPENCL_DEVICE=:CPU: is set before the program starts; otherwise
+// its cv::UMat runs on the CPU path, which the label says.
 //   bench_detect --benchmark_out=bench.json --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 

@@ -278,7 +278,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
         fed_step, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands,
-        gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant, find_candidates;
+        gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant,
+        find_candidates;
   };
 
   struct DeviceLevel {
@@ -470,7 +471,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     return buffer;
   }
 
-  // Every device command of one computation, in order, on the in-order queue.
+  // Every device command of one computation, in order: on queue_, and on response_queue_ for the
+  // responses (hessian()).
   void enqueue_computation(const ScaleSpacePlan& plan, const cv::Mat1f& image) {
     const ImageLayout& full = device_levels_[0].layout;
     upload(image, full);
