@@ -30,14 +30,14 @@ __kernel void gradient_magnitude(__global const float* smoothed, __global float*
 // threads of a CPU, a work-item per band of rows (band_rows), with the maximum of each band's magnitudes
 // in band_max[band] (as bits, like column_maxima). The Gaussian's rows live in a ring of three rows
 // (rows y - 1, y, y + 1 of magnitude row y, reflected at the borders), the band's rows and one beyond
-// each end, which the neighbouring band computes too. `rows` holds four rows of the image's pitch per
-// band: the Gaussian's vertical pass and the ring.
+// each end, which the neighbouring band computes too. `rows` holds gradient_scratch_rows rows of the
+// image's pitch per band (band_scratch.h): the Gaussian's vertical pass and the ring.
 __kernel void gradient_magnitude_in_bands(__global const float* input, __global float* magnitude,
                                           __global float* rows, layout_t g, __constant float* weights, int radius,
                                           int bands, __global uint* band_max) {
   int y_begin, y_end;
   if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
-  __global float* vertical = rows + get_global_id(0) * (size_t)(4 * g.z) + g.w;
+  __global float* vertical = rows + get_global_id(0) * (size_t)(gradient_scratch_rows() * g.z) + g.w;
   __global float* ring = vertical + g.z;
   uintv m = 0;
   int next = max(0, y_begin - 1);  // the next row of the Gaussian to compute

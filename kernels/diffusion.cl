@@ -175,9 +175,9 @@ INLINE __global float* band_or_ring_row(__global float* image, __global float* b
 // into `smoothed`, with Reflect101 margins as far as `smoothed_reach`; the conductivities from the smoothed rows
 // (the conductivity kernel's) just ahead of the first step; and step j's row y as soon as step j - 1 has
 // row y + 1, the last step into `result`. Each intermediate image lives in a ring of rows that stays in
-// the core's cache: three rows per step, steps + 2 rows of conductivities, three smoothed rows beyond the
-// band and the Gaussian's vertical pass, 3 (steps - 1) + steps + 2 + 4 rows of the level's pitch per band
-// in `rings`. The level's images are read once and written once instead of once per pass and step. The
+// the core's cache, in `rings` as band_scratch.h lays them out (fed_scratch_rows rows of the level's pitch
+// per band): three rows per step, steps + 2 rows of conductivities, three smoothed rows beyond the band
+// and the Gaussian's vertical pass. The level's images are read once and written once instead of once per pass and step. The
 // rows beyond the band that its later steps need (one fewer per step, a triangle) are computed again by
 // the neighbouring band with the same instructions, so the result does not depend on the band count.
 // Steps and half_taus as in fed_steps_in_one_group.
@@ -188,11 +188,11 @@ __kernel void smooth_and_diffuse_in_bands(__global const float* start, __global 
                                           __constant float* half_taus, int first, int steps, int bands) {
   int y_begin, y_end;
   if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
-  const int c_rows = steps + 2;
-  __global float* ring = rings + get_global_id(0) * (size_t)((3 * (steps - 1) + c_rows + 4) * g.z) + g.w;
-  __global float* c_ring = ring + 3 * (steps - 1) * g.z;
-  __global float* smoothed_beyond = c_ring + c_rows * g.z;
-  __global float* vertical = smoothed_beyond + 3 * g.z;
+  const int c_rows = fed_conductivity_rows(steps);
+  __global float* ring = rings + get_global_id(0) * (size_t)(fed_scratch_rows(steps) * g.z) + g.w;
+  __global float* c_ring = ring + fed_conductivity_first_row(steps) * g.z;
+  __global float* smoothed_beyond = ring + fed_smoothed_first_row(steps) * g.z;
+  __global float* vertical = ring + fed_vertical_row(steps) * g.z;
   const float inverse_k2_of_octave = inverse_k2(contrast, octave);
   // The first step's rows reach steps - 1 beyond the band, its conductivities one more, and the smoothed
   // rows those read one more again.

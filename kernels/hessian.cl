@@ -76,7 +76,8 @@ __kernel void hessian_determinant(__global const float* derivatives, __global fl
 // within s rows of it, so the ring holds them all. The band's response rows go to `response`; the row
 // above the band and the row below it, which the candidate test of the band's first and last rows reads,
 // are computed too, into rows of their own. Candidates as find_candidates, with the same arguments.
-// `rings` holds 2 (2 s + 1) + 2 rows of the level's pitch per band. A band computes the rows beyond its
+// `rings` holds them as band_scratch.h lays them out (hessian_scratch_rows rows of the level's pitch per
+// band). A band computes the rows beyond its
 // own with the same instructions as its neighbour.
 __kernel void hessian_in_bands(__global const float* smoothed, __global float* response, __global float* rings,
                                layout_t g, int s, float edge, float centre, float scale, int bands, int border,
@@ -84,10 +85,10 @@ __kernel void hessian_in_bands(__global const float* smoothed, __global float* r
                                int first_candidate, uint capacity) {
   int y_begin, y_end;
   if (!band_rows(g.y, bands, &y_begin, &y_end)) return;
-  const int ring_rows = 2 * s + 1;
-  __global float* lx = rings + get_global_id(0) * (size_t)((2 * ring_rows + 2) * g.z) + g.w;
+  const int ring_rows = hessian_derivative_rows(s);
+  __global float* lx = rings + get_global_id(0) * (size_t)(hessian_scratch_rows(s) * g.z) + g.w;
   __global float* ly = lx + ring_rows * g.z;
-  __global float* above = ly + ring_rows * g.z;  // response row y_begin - 1
+  __global float* above = lx + hessian_above_row(s) * g.z;  // response row y_begin - 1
   __global float* below = above + g.z;           // response row y_end
   const int first = max(0, y_begin - 1);
   const int last = min(g.y - 1, y_end);

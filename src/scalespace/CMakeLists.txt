@@ -1,9 +1,10 @@
 find_package(OpenCL REQUIRED)
 
 # The OpenCL kernels are compiled into the library as string literals (kernels/embed_kernels.cmake),
-# concatenated in this order: common.cl defines what the others use, extrema.cl the candidate test that
-# hessian.cl's band kernel runs.
-set(kazeslam_kernel_names common.cl filters.cl contrast.cl diffusion.cl extrema.cl hessian.cl)
+# concatenated in this order: common.cl defines what the others use, band_scratch.h the band kernels'
+# scratch layouts (which the host includes too), extrema.cl the candidate test that hessian.cl's band
+# kernel runs.
+set(kazeslam_kernel_names common.cl band_scratch.h filters.cl contrast.cl diffusion.cl extrema.cl hessian.cl)
 list(TRANSFORM kazeslam_kernel_names PREPEND ${PROJECT_SOURCE_DIR}/kernels/ OUTPUT_VARIABLE kazeslam_kernel_files)
 string(JOIN "," kazeslam_kernel_list ${kazeslam_kernel_files})
 set(kazeslam_kernel_cpp ${CMAKE_CURRENT_BINARY_DIR}/opencl_kernel_sources.cpp)
@@ -33,3 +34,5 @@ kazeslam_add_module(scalespace
     feature2d.cpp
   PUBLIC opencv_core opencv_features2d TBB::tbb
   PRIVATE opencv_imgproc hwy::hwy OpenCL::OpenCL)
+# The host allocates the band kernels' scratch by the layouts the kernels use (kernels/band_scratch.h).
+target_include_directories(kazeslam_scalespace PRIVATE ${PROJECT_SOURCE_DIR})

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "kazeslam/scalespace/stages.hpp"
+#include "kernels/band_scratch.h"
 #include "scalespace/backends.hpp"
 #include "scalespace/band_count.hpp"
 #include "scalespace/opencl_context.hpp"
@@ -332,8 +333,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
     input_ = buffer(full.bytes(), "input image");
     start_ = buffer(full.bytes(), "octave start image");
     if (in_bands_) {
-      // Four rows per band: gradient_magnitude_in_bands's (gaussian_in_bands uses the first).
-      band_rows_ = buffer(sizeof(float) * 4 * static_cast<std::size_t>(full.pitch) *
+      // Shared by gaussian_in_bands and gradient_magnitude_in_bands, whose bands are at most the full
+      // image's.
+      const auto rows = static_cast<std::size_t>(std::max(opencl::gaussian_scratch_rows(), opencl::gradient_scratch_rows()));
+      band_rows_ = buffer(sizeof(float) * rows * static_cast<std::size_t>(full.pitch) *
                               static_cast<std::size_t>(row_band_count(full)), "filter rows of the bands");
     } else {
       tmp_ = buffer(full.bytes(), "filter rows");
@@ -375,7 +378,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
         // Next to each neighbour a band computes s derivative rows beyond its own, each about half the
         // work of a response row, and one response row.
         d.hessian_bands = band_count(g.height, 0.5 * g.derivative_radius + 1, compute_units);
-        const auto ring_rows = static_cast<std::size_t>(2 * (2 * g.derivative_radius + 1) + 2);
+        const auto ring_rows = static_cast<std::size_t>(opencl::hessian_scratch_rows(g.derivative_radius));
         hessian_ring_floats = std::max(hessian_ring_floats, static_cast<std::size_t>(d.hessian_bands) * ring_rows *
                                                                 static_cast<std::size_t>(d.layout.pitch));
       }
@@ -405,7 +408,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
       if (in_bands_ && !taus.empty()) {
         const int steps = static_cast<int>(taus.size());
         d.fed_bands = fed_band_count(d.layout.height, steps, compute_units);
-        const auto ring_rows = static_cast<std::size_t>(3 * (steps - 1) + steps + 2 + 4);
+        const auto ring_rows = static_cast<std::size_t>(opencl::fed_scratch_rows(steps));
         ring_floats = std::max(ring_floats, static_cast<std::size_t>(d.fed_bands) * ring_rows *
                                                 static_cast<std::size_t>(d.layout.pitch));
       }
@@ -484,8 +487,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     events_.push_back({&StageTimes::candidates, opencl::Event(fill)});
 
     // Level 0: the Gaussian of the input; its evolved image is its smoothed one.
-    smooth_level(plan, 0, input_, base_weights_, base_radius_);
-    hessian(plan, 0);
+    hessian(plan, 0, smooth_level(plan, 0, input_, base_weights_, base_radius_));
     enqueue_contrast_factor(plan);
 
     for (std::size_t i = 1; i < plan.level_count(); ++i) {
@@ -504,8 +506,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
         }
         start = &start_;
       }
-      smooth_and_diffuse(plan, i, *start);
-      hessian(plan, i);
+      hessian(plan, i, smooth_and_diffuse(plan, i, *start));
     }
 
     cl_event read = nullptr;
@@ -602,6 +603,9 @@ class OpenClBackend final : public ScaleSpaceBackend {
                                                      kBandsPerComputeUnit * device_->device().compute_units));
   }
 
+  // The command enqueued last, for a command on the other queue to wait for.
+  cl_event last_command() const { return events_.back().event.get(); }
+
   void enqueue(double StageTimes::*stage, cl_kernel kernel, cl_uint dimensions, const std::size_t* global,
                const std::size_t* local) {
     cl_event event = nullptr;
@@ -638,12 +642,14 @@ class OpenClBackend final : public ScaleSpaceBackend {
   }
 
   // The smoothed image of level i from `src`, with the margins that Scharr (reach 1) and the Hessian
-  // derivatives (reach s) read across its left and right borders (Reflect101).
-  void smooth_level(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& src,
-                    const opencl::Buffer& weights, cl_int radius) {
+  // derivatives (reach s) read across its left and right borders (Reflect101). Returns the command that
+  // completes it.
+  cl_event smooth_level(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& src,
+                        const opencl::Buffer& weights, cl_int radius) {
     const DeviceLevel& d = device_levels_[i];
     gaussian(src, d.smoothed, d.layout, weights, radius, &StageTimes::smoothing, kBorderReflect101,
              smoothed_reach(plan, i));
+    return last_command();
   }
 
   static cl_int smoothed_reach(const ScaleSpacePlan& plan, std::size_t i) {
@@ -691,11 +697,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
            1);
   }
 
-  // The response of level i and its candidates on response_queue_, after the last command so far on
-  // queue_, which made the level's smoothed image: the device may compute them while it smooths and
-  // diffuses the next levels, which share no buffer with them.
-  void hessian(const ScaleSpacePlan& plan, std::size_t i) {
-    const cl_event smoothed = events_.back().event.get();
+  // The response of level i and its candidates on response_queue_, after `smoothed`, the command on
+  // queue_ that completed the level's smoothed image: the device may compute them while it diffuses the
+  // level and smooths and diffuses the next ones, which write no buffer they read.
+  void hessian(const ScaleSpacePlan& plan, std::size_t i, cl_event smoothed) {
     check(clEnqueueBarrierWithWaitList(response_queue_.get(), 1, &smoothed, nullptr), "clEnqueueBarrierWithWaitList");
     active_queue_ = response_queue_.get();
     enqueue_response(plan, i);
@@ -748,8 +753,9 @@ class OpenClBackend final : public ScaleSpaceBackend {
   // (and the level has steps), one launch of smooth_and_diffuse_in_bands: a work-item per band, each a
   // row wavefront in its core's cache. Elsewhere the Gaussian, the conductivity image, then a launch per
   // step, ping-ponging with fed_scratch_ so that the last step lands in the evolved image, or one launch
-  // for all the steps where one work-group covers the level in a few sweeps.
-  void smooth_and_diffuse(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& start) {
+  // for all the steps where one work-group covers the level in a few sweeps. Returns the command that
+  // completes the smoothed image.
+  cl_event smooth_and_diffuse(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& start) {
     const DeviceLevel& d = device_levels_[i];
     const std::vector<float>& taus = plan.fed_steps[i - 1];
     const auto octave = static_cast<cl_int>(plan.levels[i].octave);
@@ -762,15 +768,15 @@ class OpenClBackend final : public ScaleSpaceBackend {
                           octave, diffusivity, half_taus_, d.first_half_tau, static_cast<cl_int>(taus.size()),
                           d.fed_bands),
                 d.fed_bands);
-      return;
+      return last_command();
     }
-    smooth_level(plan, i, start, unit_weights_, unit_radius_);
+    const cl_event smoothed = smooth_level(plan, i, start, unit_weights_, unit_radius_);
     if (taus.empty()) {
       cl_event event = nullptr;
       check(clEnqueueCopyBuffer(queue_.get(), start.get(), d.evolved.get(), 0, 0, d.layout.bytes(), 0, nullptr, &event),
             "clEnqueueCopyBuffer(evolved image)");
       events_.push_back({diffusion, opencl::Event(event)});
-      return;
+      return smoothed;
     }
     run_rows(&StageTimes::conductivity,
              with_args(kernels_.conductivity, d.smoothed, conductivity_, d.layout.arg(), contrast_buffer_, octave,
@@ -784,7 +790,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
               with_args(kernels_.fed_steps_in_one_group, start, d.evolved, fed_scratch_, conductivity_,
                         d.layout.arg(), half_taus_, d.first_half_tau, static_cast<cl_int>(taus.size())),
               2, group, group);
-      return;
+      return smoothed;
     }
     const opencl::Buffer* from = &start;
     for (std::size_t j = 0; j < taus.size(); ++j) {
@@ -793,6 +799,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
       run_rows(diffusion, with_args(kernels_.fed_step, *from, *to, conductivity_, d.layout.arg(), half_tau), d.layout);
       from = to;
     }
+    return smoothed;
   }
 
   void add_event_times(StageTimes& times) {
