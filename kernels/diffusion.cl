@@ -204,7 +204,9 @@ __kernel void smooth_and_diffuse_in_bands(__global const float* start, __global 
       for (; smoothed_next <= min(g.y - 1, c_next + 1); ++smoothed_next) {
         __global float* out = band_or_ring_row(smoothed, smoothed_beyond, g, smoothed_next, y_begin, y_end);
         gaussian_row(start, g, smoothed_next, weights, radius, vertical, out);
-        extend_row(out, g.x, BORDER_REFLECT101, smoothed_reach);
+        // Beyond the band only the conductivities (reach 1) read the row; the responses read the band's.
+        const bool in_band = smoothed_next >= y_begin && smoothed_next < y_end;
+        extend_row(out, g.x, BORDER_REFLECT101, in_band ? smoothed_reach : 1);
       }
       __global const float* up =
           band_or_ring_row(smoothed, smoothed_beyond, g, reflect101_index(c_next - 1, g.y), y_begin, y_end);
