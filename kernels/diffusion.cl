@@ -68,20 +68,19 @@ __kernel void conductivity(__global const float* smoothed, __global float* c, la
                        diffusivity, c + pixel_offset(g, x, y));
 }
 
-// One explicit step (stages::fed_step) of the vector at column x of a row: L += tau/2 * sum over the 4
-// neighbours j inside the image of (c_i + c_j)(L_j - L_i), no flux across the border, summed in the
-// reference's order. `up` and `down` (and their conductivities) are the rows above and below, read only
-// where has_up and has_down say they exist; the neighbours beyond the left and right borders are read
-// from the row margins and discarded.
-// `masked` false promises that every lane has both its left and right neighbours in the row.
-INLINE void fed_step_in_row(__global const float* up, __global const float* row, __global const float* down,
-                            __global const float* c_up, __global const float* c_row, __global const float* c_down,
-                            bool has_up, bool has_down, __global float* out, int x, int width, float half_tau,
-                            bool masked) {
-  const floatv v = load(row + x);
-  const floatv ci = load(c_row + x);
-  const floatv right = (ci + load(c_row + x + 1)) * (load(row + x + 1) - v);
-  const floatv left = (ci + load(c_row + x - 1)) * (load(row + x - 1) - v);
+// One explicit step (stages::fed_step) of the lanes v at columns x .. x + VECTOR_WIDTH - 1 of a row
+// `width` pixels wide: v + tau/2 * the sum over the 4 neighbours j inside the image of (c_i + c_j)(L_j -
+// L_i), no flux across the border, summed in the reference's order. The neighbours' values and
+// conductivities come in as vectors of the same lanes one column to the right and left and one row below
+// and above; those beyond the left and right borders are discarded by the lane masks, those beyond the
+// top and bottom (read from wherever the caller likes) by has_up and has_down. `masked` false promises
+// that every lane has both its left and right neighbours in the row. The band, whole-image and tile
+// kernels all step through this function, so that their results are the same bits.
+INLINE floatv fed_step_value(floatv v, floatv ci, floatv right_value, floatv right_c, floatv left_value,
+                             floatv left_c, floatv down_value, floatv down_c, floatv up_value, floatv up_c,
+                             bool has_up, bool has_down, int x, int width, float half_tau, bool masked) {
+  const floatv right = (ci + right_c) * (right_value - v);
+  const floatv left = (ci + left_c) * (left_value - v);
   floatv flux;
   if (masked) {
     const intv column = x + LANES;
@@ -92,9 +91,24 @@ INLINE void fed_step_in_row(__global const float* up, __global const float* row,
     flux = right;
     flux += left;
   }
-  if (has_down) flux += (ci + load(c_down + x)) * (load(down + x) - v);
-  if (has_up) flux += (ci + load(c_up + x)) * (load(up + x) - v);
-  store(v + half_tau * flux, out + x);
+  if (has_down) flux += (ci + down_c) * (down_value - v);
+  if (has_up) flux += (ci + up_c) * (up_value - v);
+  return v + half_tau * flux;
+}
+
+// fed_step_value of the vector at column x of a row (`row`, conductivities `c_row`) into `out`; `up` and
+// `down` (and their conductivities) are the rows above and below, read only where has_up and has_down
+// say they exist; the neighbours beyond the left and right borders are read from the row margins.
+INLINE void fed_step_in_row(__global const float* up, __global const float* row, __global const float* down,
+                            __global const float* c_up, __global const float* c_row, __global const float* c_down,
+                            bool has_up, bool has_down, __global float* out, int x, int width, float half_tau,
+                            bool masked) {
+  const floatv zero = 0.0f;
+  store(fed_step_value(load(row + x), load(c_row + x), load(row + x + 1), load(c_row + x + 1), load(row + x - 1),
+                       load(c_row + x - 1), has_down ? load(down + x) : zero, has_down ? load(c_down + x) : zero,
+                       has_up ? load(up + x) : zero, has_up ? load(c_up + x) : zero, has_up, has_down, x, width,
+                       half_tau, masked),
+        out + x);
 }
 
 // fed_step_in_row at pixel (x, y) of images of layout g.
@@ -133,15 +147,6 @@ INLINE void fed_step_row(__global const float* up, __global const float* row, __
   }
 }
 
-// One step over the image, one vector per work-item.
-__kernel void fed_step(__global const float* src, __global float* dst, __global const float* c, layout_t g,
-                       float half_tau) {
-  const int x = get_global_id(0) * VECTOR_WIDTH;
-  const int y = get_global_id(1);
-  if (x >= g.x || y >= g.y) return;
-  fed_step_at(src, dst, c, g, x, y, half_tau);
-}
-
 // Every step of a level small enough for one work-group, in one launch: the work-items sweep the image
 // once per step, with a barrier between steps. On small levels a launch costs more than a step's work,
 // and the deepest octave has most of the steps. Step j reads the image step j - 1 wrote (`start` for
@@ -160,6 +165,77 @@ __kernel void fed_steps_in_one_group(__global const float* start, __global float
     }
     barrier(CLK_GLOBAL_MEM_FENCE);
   }
+}
+
+// `steps` FED steps in one launch for devices with fast local memory (GPUs): each work-group copies its
+// tile of `tile_rows` rows and get_local_size(0) vectors of columns, with `steps` rows and
+// ceil(steps / VECTOR_WIDTH) vectors beyond it on each side, and its conductivities into local memory,
+// steps there with a barrier after each step, and writes the tile back. A step's value is wrong only
+// where it read a neighbour that was: one more row and column in from the copied region's edge each step,
+// so after the last step the tile itself is right (the region's own edges are never stepped). `a`, `b`
+// and `c_local` hold the region, each (tile_rows + 2 steps) rows of `local_pitch` floats, where
+// local_pitch = (get_local_size(0) + 2 ceil(steps / VECTOR_WIDTH)) VECTOR_WIDTH + 2 VECTOR_WIDTH: one
+// vector of padding on either side for the neighbours of the region's first and last columns. tau_j / 2
+// is half_taus[first + j].
+__kernel void fed_steps_in_tiles(__global const float* src, __global float* dst, __global const float* c, layout_t g,
+                                 __constant float* half_taus, int first, int steps, int tile_rows, __local float* a,
+                                 __local float* b, __local float* c_local) {
+  const int halo_vectors = (steps + VECTOR_WIDTH - 1) / VECTOR_WIDTH;
+  const int region_vectors = (int)get_local_size(0) + 2 * halo_vectors;
+  const int region_rows = tile_rows + 2 * steps;
+  const int local_pitch = (region_vectors + 2) * VECTOR_WIDTH;
+  const int x0 = ((int)(get_group_id(0) * get_local_size(0)) - halo_vectors) * VECTOR_WIDTH;
+  const int y0 = (int)get_group_id(1) * tile_rows - steps;
+  const int item = (int)(get_local_id(1) * get_local_size(0) + get_local_id(0));
+  const int items = (int)(get_local_size(0) * get_local_size(1));
+  const int region = region_vectors * region_rows;
+  // Region vector i is at column x0 + VECTOR_WIDTH (i % region_vectors) of row y0 + i / region_vectors,
+  // and at local_offset(i) in the local images.
+#define TILE_COLUMN(i) (x0 + VECTOR_WIDTH * ((i) % region_vectors))
+#define TILE_ROW(i) (y0 + (i) / region_vectors)
+#define TILE_OFFSET(i) (((i) / region_vectors) * local_pitch + VECTOR_WIDTH * ((i) % region_vectors + 1))
+  const floatv zero = 0.0f;
+  for (int i = item; i < region; i += items) {
+    const int x = TILE_COLUMN(i), y = TILE_ROW(i);
+    const bool inside = x >= 0 && x < g.x && y >= 0 && y < g.y;
+    JOIN(vstore, VECTOR_WIDTH)(inside ? load(src + pixel_offset(g, x, y)) : zero, 0, a + TILE_OFFSET(i));
+    JOIN(vstore, VECTOR_WIDTH)(inside ? load(c + pixel_offset(g, x, y)) : zero, 0, c_local + TILE_OFFSET(i));
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+  __local float* from = a;
+  __local float* to = b;
+  for (int j = 0; j < steps; ++j) {
+    const float half_tau = half_taus[first + j];
+    for (int i = item; i < region; i += items) {
+      const int x = TILE_COLUMN(i), y = TILE_ROW(i);
+      const int row_in_region = i / region_vectors;
+      if (row_in_region == 0 || row_in_region == region_rows - 1 || x < 0 || x >= g.x || y < 0 || y >= g.y) {
+        continue;
+      }
+      const int o = TILE_OFFSET(i);
+#define LOCAL_LOAD(p) JOIN(vload, VECTOR_WIDTH)(0, p)
+      const floatv v = fed_step_value(LOCAL_LOAD(from + o), LOCAL_LOAD(c_local + o), LOCAL_LOAD(from + o + 1),
+                                      LOCAL_LOAD(c_local + o + 1), LOCAL_LOAD(from + o - 1),
+                                      LOCAL_LOAD(c_local + o - 1), LOCAL_LOAD(from + o + local_pitch),
+                                      LOCAL_LOAD(c_local + o + local_pitch), LOCAL_LOAD(from + o - local_pitch),
+                                      LOCAL_LOAD(c_local + o - local_pitch), y > 0, y + 1 < g.y, x, g.x, half_tau,
+                                      true);
+#undef LOCAL_LOAD
+      JOIN(vstore, VECTOR_WIDTH)(v, 0, to + o);
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+    __local float* stepped = to;
+    to = from;
+    from = stepped;
+  }
+  for (int t = item; t < tile_rows * (int)get_local_size(0); t += items) {
+    const int i = (steps + t / (int)get_local_size(0)) * region_vectors + halo_vectors + t % (int)get_local_size(0);
+    const int x = TILE_COLUMN(i), y = TILE_ROW(i);
+    if (x < g.x && y < g.y) store(JOIN(vload, VECTOR_WIDTH)(0, from + TILE_OFFSET(i)), dst + pixel_offset(g, x, y));
+  }
+#undef TILE_COLUMN
+#undef TILE_ROW
+#undef TILE_OFFSET
 }
 
 // Row y of an image whose band of rows [y_begin, y_end) a work-item writes into `image` and whose rows

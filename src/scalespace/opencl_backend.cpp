@@ -95,6 +95,15 @@ void check_kernel_call(cl_int status, const char* call, cl_kernel kernel) {
   if (status != CL_SUCCESS) check(status, std::string(call) + "(" + kernel_name(kernel) + ")");
 }
 
+// A __local argument of this many bytes.
+struct LocalBytes {
+  std::size_t bytes;
+};
+
+void set_arg(cl_kernel kernel, cl_uint index, LocalBytes local) {
+  check_kernel_call(clSetKernelArg(kernel, index, local.bytes, nullptr), "clSetKernelArg", kernel);
+}
+
 void set_arg(cl_kernel kernel, cl_uint index, const opencl::Buffer& buffer) {
   const cl_mem mem = buffer.get();
   check_kernel_call(clSetKernelArg(kernel, index, sizeof(mem), &mem), "clSetKernelArg", kernel);
@@ -149,6 +158,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     group_height_ = std::clamp<std::size_t>(device_->device().max_work_group_size / kGroupWidth, 1, 8);
     in_bands_ = options.schedule == OpenClSchedule::Bands ||
                 (options.schedule == OpenClSchedule::Auto && !device_->device().is_gpu());
+    if (!in_bands_) choose_fed_tiles();
   }
 
   ~OpenClBackend() override {
@@ -242,6 +252,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
   // (32 puts the two deepest octaves of a 640x480 image there: 8 launches instead of 134.)
   static constexpr std::size_t kOneGroupFedSweeps = 32;
   static constexpr std::size_t kGroupItems1d = 64;
+  // fed_steps_in_tiles: a tile is this many vectors wide (64 pixels of float4 on a GPU).
+  static constexpr std::size_t kFedTileVectors = 16;
   static constexpr std::size_t kBandsPerComputeUnit = 4;
 
   struct Kernels {
@@ -258,7 +270,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           reduce_histogram(make(program, "reduce_histogram")),
           contrast_from_histogram(make(program, "contrast_from_histogram")),
           conductivity(make(program, "conductivity")),
-          fed_step(make(program, "fed_step")),
+          fed_steps_in_tiles(make(program, "fed_steps_in_tiles")),
           fed_steps_in_one_group(make(program, "fed_steps_in_one_group")),
           smooth_and_diffuse_in_bands(make(program, "smooth_and_diffuse_in_bands")),
           gaussian_in_bands(make(program, "gaussian_in_bands")),
@@ -278,7 +290,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_step, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands,
+        fed_steps_in_tiles, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands,
         gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant,
         find_candidates;
   };
@@ -751,10 +763,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
   // The smoothed image of level i and its FED steps from `start` into its evolved image. Where in_bands_
   // (and the level has steps), one launch of smooth_and_diffuse_in_bands: a work-item per band, each a
-  // row wavefront in its core's cache. Elsewhere the Gaussian, the conductivity image, then a launch per
-  // step, ping-ponging with fed_scratch_ so that the last step lands in the evolved image, or one launch
-  // for all the steps where one work-group covers the level in a few sweeps. Returns the command that
-  // completes the smoothed image.
+  // row wavefront in its core's cache. Elsewhere the Gaussian, the conductivity image, then a launch of
+  // fed_steps_in_tiles per fed_tiles_.steps steps, ping-ponging with fed_scratch_ so that the last launch
+  // lands in the evolved image, or one launch for all the steps where one work-group covers the level in
+  // a few sweeps. Returns the command that completes the smoothed image.
   cl_event smooth_and_diffuse(const ScaleSpacePlan& plan, std::size_t i, const opencl::Buffer& start) {
     const DeviceLevel& d = device_levels_[i];
     const std::vector<float>& taus = plan.fed_steps[i - 1];
@@ -792,14 +804,55 @@ class OpenClBackend final : public ScaleSpaceBackend {
               2, group, group);
       return smoothed;
     }
+    // fed_tiles_.steps steps a launch, the last launch into the evolved image.
+    const auto steps = static_cast<cl_int>(taus.size());
+    const cl_int launches = (steps + fed_tiles_.steps - 1) / fed_tiles_.steps;
+    const std::size_t tile_group[2] = {kFedTileVectors, group_height_};
+    const std::size_t columns = (static_cast<std::size_t>(d.layout.width) + static_cast<std::size_t>(vector_width_) - 1) /
+                                static_cast<std::size_t>(vector_width_);
+    const auto tiles_down = (static_cast<std::size_t>(d.layout.height) + static_cast<std::size_t>(fed_tiles_.rows) - 1) /
+                            static_cast<std::size_t>(fed_tiles_.rows);
+    const std::size_t tile_grid[2] = {round_up(columns, kFedTileVectors), tiles_down * group_height_};
     const opencl::Buffer* from = &start;
-    for (std::size_t j = 0; j < taus.size(); ++j) {
-      const opencl::Buffer* to = (taus.size() - 1 - j) % 2 == 0 ? &d.evolved : &fed_scratch_;
-      const float half_tau = 0.5f * taus[j];
-      run_rows(diffusion, with_args(kernels_.fed_step, *from, *to, conductivity_, d.layout.arg(), half_tau), d.layout);
+    for (cl_int launch = 0; launch < launches; ++launch) {
+      const opencl::Buffer* to = (launches - 1 - launch) % 2 == 0 ? &d.evolved : &fed_scratch_;
+      const cl_int first_step = launch * fed_tiles_.steps;
+      const cl_int launch_steps = std::min(fed_tiles_.steps, steps - first_step);
+      const LocalBytes region{fed_tile_region_bytes(launch_steps, fed_tiles_.rows)};
+      enqueue(diffusion,
+              with_args(kernels_.fed_steps_in_tiles, *from, *to, conductivity_, d.layout.arg(), half_taus_,
+                        d.first_half_tau + first_step, launch_steps, fed_tiles_.rows, region, region, region),
+              2, tile_grid, tile_group);
       from = to;
     }
     return smoothed;
+  }
+
+  // The bytes of each of fed_steps_in_tiles's three local images for `steps` steps and tiles of `rows`
+  // rows (the kernel's comment has the layout).
+  std::size_t fed_tile_region_bytes(cl_int steps, cl_int rows) const {
+    const cl_int halo_vectors = (steps + vector_width_ - 1) / vector_width_;
+    const auto pitch = (static_cast<std::size_t>(kFedTileVectors) + 2 * static_cast<std::size_t>(halo_vectors) + 2) *
+                       static_cast<std::size_t>(vector_width_);
+    return sizeof(float) * pitch * static_cast<std::size_t>(rows + 2 * steps);
+  }
+
+  // The most steps a launch, then the tallest tiles, whose three local images fit the device's local
+  // memory: 4 steps on tiles of 32 rows use 38 KiB with float4 (a GPU's 48), computing 1.4 times the
+  // pixels a tile writes, for a quarter of the launches and of the image traffic of a launch per step.
+  void choose_fed_tiles() {
+    const auto rows_of = [&](cl_int groups) { return static_cast<cl_int>(groups * group_height_); };
+    for (const FedTiles candidate : {FedTiles{4, rows_of(4)}, FedTiles{4, rows_of(2)}, FedTiles{2, rows_of(2)},
+                                     FedTiles{2, rows_of(1)}, FedTiles{1, rows_of(1)}}) {
+      if (3 * fed_tile_region_bytes(candidate.steps, candidate.rows) <= device_->device().local_memory) {
+        fed_tiles_ = candidate;
+        return;
+      }
+    }
+    throw std::runtime_error("OpenCL device " + device_->device().describe() + " has " +
+                             std::to_string(device_->device().local_memory) +
+                             " bytes of local memory, fewer than the FED tiles of whole-image passes need (" +
+                             std::to_string(3 * fed_tile_region_bytes(1, rows_of(1))) + ")");
   }
 
   void add_event_times(StageTimes& times) {
@@ -821,6 +874,11 @@ class OpenClBackend final : public ScaleSpaceBackend {
   opencl::Queue response_queue_;
   cl_command_queue active_queue_ = nullptr;  // where enqueue() puts its commands: one of the two
   int vector_width_ = 4;
+  struct FedTiles {
+    cl_int steps;  // FED steps a launch of fed_steps_in_tiles
+    cl_int rows;   // rows of a tile
+  };
+  FedTiles fed_tiles_{1, 8};
   std::size_t row_group_width_ = 32;
   std::size_t group_height_ = 8;
   // Whether the stages run a work-item per band of rows (the *_in_bands kernels), each band's passes in

@@ -75,6 +75,7 @@ struct DeviceInfo {
   cl_ulong global_memory = 0;
   cl_ulong max_allocation = 0;
   std::size_t max_work_group_size = 0;
+  cl_ulong local_memory = 0;  // bytes per work-group
   cl_uint preferred_float_vector_width = 1;
   cl_uint compute_units = 1;
 

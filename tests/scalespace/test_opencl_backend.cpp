@@ -74,20 +74,25 @@ TEST(OpenClBackend, KernelsWiderThanTheImageMatchReference) {
 
 // The schedules compute the same arithmetic in the same order: the same keypoints bit for bit, and
 // the same level images.
+// Bit for bit, level by level. 403x301 leaves partial FED tiles (fed_steps_in_tiles) at the right and
+// bottom of the large levels, and partial bands.
 TEST(OpenClBackend, TheTwoSchedulesGiveTheSameResults) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
-  const cv::Mat image = test::textured_image(640, 480);
-  Detector bands({}, BackendKind::OpenCL, 1, with_schedule(OpenClSchedule::Bands));
-  Detector images({}, BackendKind::OpenCL, 1, with_schedule(OpenClSchedule::WholeImage));
-  const Keypoints a = bands.detect(image);
-  const Keypoints b = images.detect(image);
-  EXPECT_FALSE(a.empty());
-  EXPECT_TRUE(identical(a, b)) << a.size() << " keypoints in bands, " << b.size() << " in whole-image passes";
-  for (std::size_t i = 0; i < bands.plan()->level_count(); ++i) {
-    EXPECT_EQ(cv::norm(bands.backend().level(i).evolved, images.backend().level(i).evolved, cv::NORM_INF), 0.0)
-        << "level " << i;
-    EXPECT_EQ(cv::norm(bands.backend().level(i).response, images.backend().level(i).response, cv::NORM_INF), 0.0)
-        << "level " << i;
+  for (const cv::Size size : {cv::Size(640, 480), cv::Size(403, 301)}) {
+    SCOPED_TRACE(testing::Message() << size.width << "x" << size.height);
+    const cv::Mat image = test::textured_image(size.width, size.height);
+    Detector bands({}, BackendKind::OpenCL, 1, with_schedule(OpenClSchedule::Bands));
+    Detector images({}, BackendKind::OpenCL, 1, with_schedule(OpenClSchedule::WholeImage));
+    const Keypoints a = bands.detect(image);
+    const Keypoints b = images.detect(image);
+    EXPECT_FALSE(a.empty());
+    EXPECT_TRUE(identical(a, b)) << a.size() << " keypoints in bands, " << b.size() << " in whole-image passes";
+    for (std::size_t i = 0; i < bands.plan()->level_count(); ++i) {
+      EXPECT_EQ(cv::norm(bands.backend().level(i).evolved, images.backend().level(i).evolved, cv::NORM_INF), 0.0)
+          << "level " << i;
+      EXPECT_EQ(cv::norm(bands.backend().level(i).response, images.backend().level(i).response, cv::NORM_INF), 0.0)
+          << "level " << i;
+    }
   }
 }
 
