@@ -190,16 +190,18 @@ __kernel void fed_steps_in_tiles(__global const float* src, __global float* dst,
   const int items = (int)(get_local_size(0) * get_local_size(1));
   const int region = region_vectors * region_rows;
   // Region vector i is at column x0 + VECTOR_WIDTH (i % region_vectors) of row y0 + i / region_vectors,
-  // and at local_offset(i) in the local images.
+  // and at TILE_OFFSET(i) in the local images.
 #define TILE_COLUMN(i) (x0 + VECTOR_WIDTH * ((i) % region_vectors))
 #define TILE_ROW(i) (y0 + (i) / region_vectors)
 #define TILE_OFFSET(i) (((i) / region_vectors) * local_pitch + VECTOR_WIDTH * ((i) % region_vectors + 1))
+#define LOCAL_LOAD(p) JOIN(vload, VECTOR_WIDTH)(0, p)
+#define LOCAL_STORE(v, p) JOIN(vstore, VECTOR_WIDTH)(v, 0, p)
   const floatv zero = 0.0f;
   for (int i = item; i < region; i += items) {
     const int x = TILE_COLUMN(i), y = TILE_ROW(i);
     const bool inside = x >= 0 && x < g.x && y >= 0 && y < g.y;
-    JOIN(vstore, VECTOR_WIDTH)(inside ? load(src + pixel_offset(g, x, y)) : zero, 0, a + TILE_OFFSET(i));
-    JOIN(vstore, VECTOR_WIDTH)(inside ? load(c + pixel_offset(g, x, y)) : zero, 0, c_local + TILE_OFFSET(i));
+    LOCAL_STORE(inside ? load(src + pixel_offset(g, x, y)) : zero, a + TILE_OFFSET(i));
+    LOCAL_STORE(inside ? load(c + pixel_offset(g, x, y)) : zero, c_local + TILE_OFFSET(i));
   }
   barrier(CLK_LOCAL_MEM_FENCE);
   __local float* from = a;
@@ -213,15 +215,13 @@ __kernel void fed_steps_in_tiles(__global const float* src, __global float* dst,
         continue;
       }
       const int o = TILE_OFFSET(i);
-#define LOCAL_LOAD(p) JOIN(vload, VECTOR_WIDTH)(0, p)
       const floatv v = fed_step_value(LOCAL_LOAD(from + o), LOCAL_LOAD(c_local + o), LOCAL_LOAD(from + o + 1),
                                       LOCAL_LOAD(c_local + o + 1), LOCAL_LOAD(from + o - 1),
                                       LOCAL_LOAD(c_local + o - 1), LOCAL_LOAD(from + o + local_pitch),
                                       LOCAL_LOAD(c_local + o + local_pitch), LOCAL_LOAD(from + o - local_pitch),
                                       LOCAL_LOAD(c_local + o - local_pitch), y > 0, y + 1 < g.y, x, g.x, half_tau,
                                       true);
-#undef LOCAL_LOAD
-      JOIN(vstore, VECTOR_WIDTH)(v, 0, to + o);
+      LOCAL_STORE(v, to + o);
     }
     barrier(CLK_LOCAL_MEM_FENCE);
     __local float* stepped = to;
@@ -231,11 +231,13 @@ __kernel void fed_steps_in_tiles(__global const float* src, __global float* dst,
   for (int t = item; t < tile_rows * (int)get_local_size(0); t += items) {
     const int i = (steps + t / (int)get_local_size(0)) * region_vectors + halo_vectors + t % (int)get_local_size(0);
     const int x = TILE_COLUMN(i), y = TILE_ROW(i);
-    if (x < g.x && y < g.y) store(JOIN(vload, VECTOR_WIDTH)(0, from + TILE_OFFSET(i)), dst + pixel_offset(g, x, y));
+    if (x < g.x && y < g.y) store(LOCAL_LOAD(from + TILE_OFFSET(i)), dst + pixel_offset(g, x, y));
   }
 #undef TILE_COLUMN
 #undef TILE_ROW
 #undef TILE_OFFSET
+#undef LOCAL_LOAD
+#undef LOCAL_STORE
 }
 
 // Row y of an image whose band of rows [y_begin, y_end) a work-item writes into `image` and whose rows
@@ -253,9 +255,10 @@ INLINE __global float* band_or_ring_row(__global float* image, __global float* b
 // row y + 1, the last step into `result`. Each intermediate image lives in a ring of rows that stays in
 // the core's cache, in `rings` as band_scratch.h lays them out (fed_scratch_rows rows of the level's pitch
 // per band): three rows per step, steps + 2 rows of conductivities, three smoothed rows beyond the band
-// and the Gaussian's vertical pass. The level's images are read once and written once instead of once per pass and step. The
-// rows beyond the band that its later steps need (one fewer per step, a triangle) are computed again by
-// the neighbouring band with the same instructions, so the result does not depend on the band count.
+// and the Gaussian's vertical pass. The level's images are read once and written once instead of once
+// per pass and step. The rows beyond the band that its later steps need (one fewer per step, a
+// triangle) are computed again by the neighbouring band with the same instructions, so the result does
+// not depend on the band count.
 // Steps and half_taus as in fed_steps_in_one_group.
 __kernel void smooth_and_diffuse_in_bands(__global const float* start, __global float* smoothed,
                                           __global float* result, __global float* rings, layout_t g,

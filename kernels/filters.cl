@@ -56,9 +56,8 @@ INLINE void gaussian_row(__global const float* src, layout_t g, int y, __constan
 
 // The whole Gaussian in one launch for devices whose work-groups run as threads of a CPU, a work-item
 // per band of rows (band_rows), the vertical pass in the band's gaussian_scratch_rows rows of `rows` (the
-// image's pitch; band_scratch.h). The
-// work-item then fills the margins of dst's rows by `border` as far as `reach` (none for 0), so that no
-// extend_rows launches are needed.
+// image's pitch; band_scratch.h). The work-item then fills the margins of dst's rows by `border` as far
+// as `reach` (none for 0), so that no extend_rows launches are needed.
 __kernel void gaussian_in_bands(__global const float* src, __global float* dst, __global float* rows, layout_t g,
                                 __constant float* weights, int radius, int bands, int border, int reach) {
   int y_begin, y_end;

@@ -77,8 +77,7 @@ __kernel void hessian_determinant(__global const float* derivatives, __global fl
 // above the band and the row below it, which the candidate test of the band's first and last rows reads,
 // are computed too, into rows of their own. Candidates as find_candidates, with the same arguments.
 // `rings` holds them as band_scratch.h lays them out (hessian_scratch_rows rows of the level's pitch per
-// band). A band computes the rows beyond its
-// own with the same instructions as its neighbour.
+// band). A band computes the rows beyond its own with the same instructions as its neighbour.
 __kernel void hessian_in_bands(__global const float* smoothed, __global float* response, __global float* rings,
                                layout_t g, int s, float edge, float centre, float scale, int bands, int border,
                                float threshold, __global uint* counters, int level, __global int* candidates,

@@ -347,7 +347,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
     if (in_bands_) {
       // Shared by gaussian_in_bands and gradient_magnitude_in_bands, whose bands are at most the full
       // image's.
-      const auto rows = static_cast<std::size_t>(std::max(opencl::gaussian_scratch_rows(), opencl::gradient_scratch_rows()));
+      const auto rows =
+          static_cast<std::size_t>(std::max(opencl::gaussian_scratch_rows(), opencl::gradient_scratch_rows()));
       band_rows_ = buffer(sizeof(float) * rows * static_cast<std::size_t>(full.pitch) *
                               static_cast<std::size_t>(row_band_count(full)), "filter rows of the bands");
     } else {
@@ -808,11 +809,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
     const auto steps = static_cast<cl_int>(taus.size());
     const cl_int launches = (steps + fed_tiles_.steps - 1) / fed_tiles_.steps;
     const std::size_t tile_group[2] = {kFedTileVectors, group_height_};
-    const std::size_t columns = (static_cast<std::size_t>(d.layout.width) + static_cast<std::size_t>(vector_width_) - 1) /
-                                static_cast<std::size_t>(vector_width_);
-    const auto tiles_down = (static_cast<std::size_t>(d.layout.height) + static_cast<std::size_t>(fed_tiles_.rows) - 1) /
-                            static_cast<std::size_t>(fed_tiles_.rows);
-    const std::size_t tile_grid[2] = {round_up(columns, kFedTileVectors), tiles_down * group_height_};
+    const auto ceil_div = [](int n, int d) { return static_cast<std::size_t>((n + d - 1) / d); };
+    const std::size_t columns = ceil_div(d.layout.width, vector_width_);
+    const std::size_t tile_grid[2] = {round_up(columns, kFedTileVectors),
+                                      ceil_div(d.layout.height, fed_tiles_.rows) * group_height_};
     const opencl::Buffer* from = &start;
     for (cl_int launch = 0; launch < launches; ++launch) {
       const opencl::Buffer* to = (launches - 1 - launch) % 2 == 0 ? &d.evolved : &fed_scratch_;
