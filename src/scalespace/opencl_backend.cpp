@@ -809,7 +809,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     const auto steps = static_cast<cl_int>(taus.size());
     const cl_int launches = (steps + fed_tiles_.steps - 1) / fed_tiles_.steps;
     const std::size_t tile_group[2] = {kFedTileVectors, group_height_};
-    const auto ceil_div = [](int n, int d) { return static_cast<std::size_t>((n + d - 1) / d); };
+    const auto ceil_div = [](int n, int divisor) { return static_cast<std::size_t>((n + divisor - 1) / divisor); };
     const std::size_t columns = ceil_div(d.layout.width, vector_width_);
     const std::size_t tile_grid[2] = {round_up(columns, kFedTileVectors),
                                       ceil_div(d.layout.height, fed_tiles_.rows) * group_height_};
