@@ -42,6 +42,22 @@ TEST_P(BadInput, TinyImagesGiveNoKeypoints) {
   EXPECT_NO_THROW(small.detect(image));
 }
 
+// Levels narrower than twice their border but taller than it have rows to search and no columns (the
+// cpu backend once read past such rows: a crash on 73x101).
+TEST_P(BadInput, NarrowAndTallImagesWork) {
+  Detector detector({}, GetParam(), 1);
+  for (const cv::Size size : {cv::Size(73, 101), cv::Size(16, 100), cv::Size(1, 60), cv::Size(100, 500),
+                              cv::Size(60, 1), cv::Size(500, 100)}) {
+    const cv::Mat image = test::textured_image(size.width, size.height);
+    Keypoints keypoints;
+    ASSERT_NO_THROW(keypoints = detector.detect(image)) << size.width << "x" << size.height;
+    for (const Keypoint& k : keypoints) {
+      EXPECT_TRUE(k.x >= 0.0f && k.x < size.width && k.y >= 0.0f && k.y < size.height)
+          << size.width << "x" << size.height << ": (" << k.x << ", " << k.y << ")";
+    }
+  }
+}
+
 TEST_P(BadInput, FlatImageGivesNoKeypoints) {
   Detector detector({}, GetParam(), 1);
   EXPECT_TRUE(detector.detect(cv::Mat1b(64, 96, uchar{128})).empty());
