@@ -87,7 +87,10 @@ void to_unit_float(const cv::Mat& image, cv::Mat1f& out) {
 Detector::Detector(DetectorOptions options, BackendKind backend, int threads, const OpenClOptions& opencl)
     : options_(options), threads_(threads) {
   options_.validate();
-  if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " (expected >= 0)");
+  if (threads < 0 || threads > kMaxThreads) {
+    throw std::invalid_argument("threads = " + std::to_string(threads) + " (expected 0 to " +
+                                std::to_string(kMaxThreads) + ")");
+  }
   if (backend == BackendKind::Auto) {
     BackendChoice choice = choose_auto_backend(opencl);
     backend_ = std::move(choice.backend);

@@ -47,6 +47,10 @@ add_test(NAME cli.detect.unknown_opencl_schedule COMMAND ${kazeslam_cli} detect 
 set_tests_properties(cli.detect.unknown_opencl_schedule PROPERTIES
   PASS_REGULAR_EXPRESSION "kazeslam: error: unknown OpenCL schedule 'tiles' \\(expected auto, bands or images\\)")
 
+add_test(NAME cli.detect.too_many_threads COMMAND ${kazeslam_cli} detect ${graf1} --threads 2147483647)
+set_tests_properties(cli.detect.too_many_threads PROPERTIES
+  PASS_REGULAR_EXPRESSION "--threads: Value 2147483647 not in range 0 to 1024")
+
 add_test(NAME cli.detect.opencl_band_count_does_not_matter COMMAND ${CMAKE_COMMAND}
   -DKAZESLAM=$<TARGET_FILE:kazeslam> -DIMAGE=${graf1} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/opencl_band_count
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_opencl_band_count.cmake)

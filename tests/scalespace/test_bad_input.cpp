@@ -78,6 +78,11 @@ TEST(BadInput, InvalidOptionsAndThreadsThrow) {
   inf_sigma.sigma0 = std::numeric_limits<float>::infinity();
   EXPECT_THROW(Detector{inf_sigma}, std::invalid_argument);
   EXPECT_THROW(Detector({}, BackendKind::Cpu, -1), std::invalid_argument);
+  // TBB itself crashed on INT_MAX threads.
+  EXPECT_NE(test::message_of<std::invalid_argument>([] {
+              Detector d({}, BackendKind::Cpu, std::numeric_limits<int>::max());
+            }).find("2147483647"),
+            std::string::npos);
   EXPECT_THROW(parse_backend("gpu"), std::invalid_argument);
   EXPECT_THROW(parse_diffusivity("g3"), std::invalid_argument);
 }

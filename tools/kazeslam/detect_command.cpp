@@ -124,7 +124,9 @@ void add_detect_command(CLI::App& app) {
                   "auto (bands on CPU devices, images elsewhere) | bands (a work-item per band of rows) | images "
                   "(a launch per pass over the whole image)")
       ->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, scalespace::Detector::kMaxThreads))
+      ->capture_default_str();
   cmd->add_option("--width", args->width, "Resize (area) to this width first");
   cmd->add_option("--height", args->height, "Resize (area) to this height first");
   cmd->add_option("--repeat", args->repeat, "Timed detections after one warm-up")->capture_default_str();

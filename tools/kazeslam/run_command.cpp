@@ -17,6 +17,7 @@
 #include "kazeslam/eval/ate.hpp"
 #include "kazeslam/io/sequence.hpp"
 #include "kazeslam/pipeline/pipeline.hpp"
+#include "kazeslam/scalespace/detector.hpp"
 #include "kazeslam/slam/camera.hpp"
 #include "kazeslam/slam/detector.hpp"
 #include "kazeslam/slam/tracker.hpp"
@@ -279,7 +280,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--preset", args->preset, "Calibration preset: fr1, fr2, fr3")->excludes(calib);
   cmd->add_option("--detector", args->detector, "Detector of new features: akaze, fast, orb, harris")->capture_default_str();
   cmd->add_option("--backend", args->backend, "AKAZE backend: reference, cpu, opencl or auto")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "AKAZE threads (0: every core)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "AKAZE threads (0: every core)")
+      ->check(CLI::Range(0, scalespace::Detector::kMaxThreads))
+      ->capture_default_str();
   cmd->add_option("--out", args->trajectory_out, "Write the estimated trajectory (TUM format)");
   cmd->add_option("--stats", args->stats_csv, "Write per-frame statistics (CSV)");
   cmd->add_option("--plot", args->plot_png, "Write the top view and error plot (needs ground truth)");

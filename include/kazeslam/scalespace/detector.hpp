@@ -18,8 +18,11 @@ namespace kazeslam::scalespace {
 
 class Detector {
  public:
-  // threads: 0 uses every core, in the arena of the thread that calls detect(); N > 0, an arena of N
-  // threads of the detector's own. The results do not depend on it. `opencl` selects the device of the
+  // More threads than any machine this runs on has cores; TBB fails on absurd counts.
+  static constexpr int kMaxThreads = 1024;
+
+  // threads: 0 uses every core, in the arena of the thread that calls detect(); N > 0 (at most
+  // kMaxThreads), an arena of N threads of the detector's own. The results do not depend on it. `opencl` selects the device of the
   // opencl backend (and of auto). Throws std::runtime_error when the opencl backend cannot start.
   explicit Detector(DetectorOptions options = {}, BackendKind backend = BackendKind::Cpu, int threads = 0,
                     const OpenClOptions& opencl = {});
