@@ -120,6 +120,28 @@ TEST(Alignment, RejectsTooFewIdenticalOrCollinearPoints) {
   EXPECT_NE(error_of(kFourPoints, line).find("lie on one line"), std::string::npos);
 }
 
+// An estimate that is the ground truth turned and scaled by 1e-200 or 1e160 (metres squared under- or
+// overflow a double there) is still fitted exactly; a scale beyond a double's range is an error, not NaN.
+TEST(Alignment, ExtremeScalesAreFittedOrRefused) {
+  const Eigen::Matrix3d turn = rotation_about({1, 2, -0.5}, 0.7);
+  for (const double factor : {1e-200, 1e160}) {
+    Points estimate;
+    for (const Eigen::Vector3d& p : kFourPoints) estimate.push_back(factor * (turn * p));
+    const AteResult fit = absolute_trajectory_error(estimate, kFourPoints, Alignment::sim3);
+    EXPECT_NEAR(fit.alignment.scale * factor, 1.0, 1e-12) << factor;
+    EXPECT_TRUE(fit.alignment.rotation.isApprox(turn.transpose(), 1e-12)) << factor;
+    EXPECT_LT(fit.statistics.rmse, 1e-12) << factor;
+  }
+  Points tiny, huge;
+  for (const Eigen::Vector3d& p : kFourPoints) {
+    tiny.push_back(1e-200 * p);
+    huge.push_back(1e200 * p);
+  }
+  const std::string message =
+      test::message_of<std::invalid_argument>([&] { align(tiny, huge, Alignment::sim3); });
+  EXPECT_NE(message.find("not representable (extents 2.25e-200 and 2.25e+200)"), std::string::npos) << message;
+}
+
 // fr1_xyz, or an empty trajectory when the shared data is absent (the caller skips).
 Trajectory load_fr1_xyz(std::filesystem::path& path) {
   path = test::shared_dir() / "data/tum/groundtruth/fr1_xyz.txt";

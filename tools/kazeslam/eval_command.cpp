@@ -75,8 +75,10 @@ void print_table(const EvalArgs& args, const eval::Trajectory& ground_truth, con
     std::cout << std::left << std::setw(10) << name << std::right << std::setw(12) << result.se3.statistics.*field
               << std::setw(12) << result.sim3.statistics.*field << '\n';
   }
-  std::cout << std::left << std::setw(10) << "scale" << std::right << std::setw(12) << result.se3.statistics.scale
-            << std::setw(12) << result.sim3.statistics.scale << "\n\n";
+  // Significant digits: a Sim(3) scale can be anything from 1e-300 to 1e300.
+  std::cout << std::left << std::setw(10) << "scale" << std::right << std::defaultfloat << std::setprecision(7)
+            << std::setw(12) << result.se3.statistics.scale << std::setw(12) << result.sim3.statistics.scale
+            << std::fixed << std::setprecision(6) << "\n\n";
   if (!result.rpe) {
     std::cout << "RPE: no pose pairs " << args.options.rpe_delta << " s apart\n";
     return;
