@@ -98,7 +98,7 @@ void settle_calibration(SequenceInfo& info, const SequenceOptions& options,
   if (options.calibration) {
     validate(*options.calibration, "calibration given for " + info.path.string());
     info.calibration = options.calibration;
-    info.calibration_source = "caller";
+    info.calibration_source = options.calibration_source;
     return;
   }
   if (std::optional<SourcedCalibration> found = from_dataset()) {

@@ -3,6 +3,7 @@
 #include "kazeslam/slam/camera.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,23 @@ void validate_intrinsics(const io::Calibration& c) {
 
 PinholeCamera::PinholeCamera(const io::Calibration& calibration) : calibration_(calibration) {
   validate_intrinsics(calibration_);
+  // Every pixel must have a ray, or the filter would lose features without a reason. A distortion that
+  // folds over does so first towards the border, so a grid of 9 x 9 pixels with the corners and edges
+  // finds it (a k1 of 1e30 otherwise left every frame without features).
+  constexpr int kGrid = 8;
+  for (int i = 0; i <= kGrid; ++i) {
+    for (int j = 0; j <= kGrid; ++j) {
+      const Eigen::Vector2d pixel(static_cast<double>(calibration_.width - 1) * i / kGrid,
+                                  static_cast<double>(calibration_.height - 1) * j / kGrid);
+      if (!back_project(pixel)) {
+        std::ostringstream message;
+        message << "camera intrinsics: the lens distortion cannot be inverted at pixel (" << pixel.x() << ", "
+                << pixel.y() << ") of the " << calibration_.width << "x" << calibration_.height
+                << " image: the distortion model folds over inside it";
+        throw std::invalid_argument(message.str());
+      }
+    }
+  }
 }
 
 Eigen::Vector2d PinholeCamera::distort(const Eigen::Vector2d& undistorted, Eigen::Matrix2d* jacobian) const {

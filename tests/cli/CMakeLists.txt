@@ -56,6 +56,10 @@ add_test(NAME cli.detect.opencl_band_count_does_not_matter COMMAND ${CMAKE_COMMA
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_opencl_band_count.cmake)
 set_tests_properties(cli.detect.opencl_band_count_does_not_matter PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: no OpenCL platform")
 
+add_test(NAME cli.run.broken_sequences_are_refused_or_reported COMMAND ${CMAKE_COMMAND}
+  -DKAZESLAM=$<TARGET_FILE:kazeslam> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/broken_sequences
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_sequences.cmake)
+
 # Rendered motion blur along the real fr1_xyz trajectory, tracked to the end (issue: EKF MonoSLAM tests).
 set(fr1_xyz ${KAZESLAM_SHARED_DIR}/data/tum/groundtruth/fr1_xyz.txt)
 if(EXISTS ${fr1_xyz})

@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "kazeslam/slam/camera.hpp"
+#include "support/exception_message.hpp"
 #include "numeric_jacobian.hpp"
 #include "synthetic_world.hpp"
 
@@ -108,6 +109,17 @@ TEST(PinholeCamera, InvalidIntrinsicsThrowNamingTheField) {
   c = test::freiburg1_calibration();
   c.width = 0;
   EXPECT_THROW(PinholeCamera{c}, std::invalid_argument);
+}
+
+TEST(PinholeCamera, ADistortionThatFoldsOverInsideTheImageThrowsNamingThePixel) {
+  io::Calibration c = test::freiburg1_calibration();
+  c.k1 = 1e30;  // no ray for any pixel off the principal point
+  const std::string message = test::message_of<std::invalid_argument>([&] { PinholeCamera camera(c); });
+  EXPECT_NE(message.find("cannot be inverted at pixel (0, 0) of the 640x480 image"), std::string::npos) << message;
+  c = test::freiburg1_calibration();
+  c.k1 = -2.0;  // barrel distortion so strong that the image's corners fold back
+  EXPECT_THROW(PinholeCamera{c}, std::invalid_argument);
+  EXPECT_NO_THROW(PinholeCamera{test::freiburg1_calibration()});
 }
 
 }  // namespace

@@ -126,6 +126,52 @@ class InterruptScope {
   void (*previous_)(int);
 };
 
+// A calibration for another image size than the sequence's frames would leave every frame untracked
+// ("bad_image"): refused up front, naming both sizes and where the calibration came from.
+void check_calibration_fits(io::Sequence& sequence, const std::string& path) {
+  const io::Calibration& calibration = *sequence.calibration();
+  const io::FrameLoad first = sequence.try_load(0, io::ImageMode::Grey);
+  if (first.image.empty()) return;  // reported as the frame is tracked
+  if (first.image.cols == calibration.width && first.image.rows == calibration.height) return;
+  throw std::runtime_error("sequence " + path + ": frame 0 (" + sequence.frame_description(0) + ") is " +
+                           std::to_string(first.image.cols) + "x" + std::to_string(first.image.rows) +
+                           " but the calibration (" + sequence.calibration_source() + ") is for " +
+                           std::to_string(calibration.width) + "x" + std::to_string(calibration.height) +
+                           " images (--calib or --preset give another)");
+}
+
+slam::Tracker make_tracker(const io::Calibration& calibration, const slam::TrackerOptions& options,
+                           const io::Sequence& sequence) {
+  try {
+    return slam::Tracker(calibration, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("calibration (" + sequence.calibration_source() + "): " + e.what());
+  }
+}
+
+// Frames that could not be read, or not tracked for their size, are named on stderr (the first
+// kMaxBadFrameWarnings of them; --stats lists every frame's issues).
+constexpr std::size_t kMaxBadFrameWarnings = 10;
+
+void warn_of_bad_frame(const io::Sequence& sequence, const pipeline::TrackedFrame& frame,
+                       const io::Calibration& calibration, std::size_t& bad_frames) {
+  std::string problem;
+  if (!frame.load_error.empty()) {
+    problem = frame.load_error;
+  } else if (frame.result.stats.issues.bad_image) {
+    problem = sequence.frame_description(frame.index) + " is " + std::to_string(frame.image.cols) + "x" +
+              std::to_string(frame.image.rows) + ", not the calibration's " + std::to_string(calibration.width) +
+              "x" + std::to_string(calibration.height);
+  } else {
+    return;
+  }
+  if (++bad_frames <= kMaxBadFrameWarnings) {
+    std::cerr << "kazeslam: frame " << frame.index << " not tracked: " << problem << '\n';
+  } else if (bad_frames == kMaxBadFrameWarnings + 1) {
+    std::cerr << "kazeslam: more frames not tracked (the --stats file lists every frame's issues)\n";
+  }
+}
+
 }  // namespace
 
 void run_sequence(const RunArgs& args) {
@@ -145,14 +191,21 @@ void run_sequence(const RunArgs& args) {
   pipeline_options.validate();
 
   io::SequenceOptions sequence_options;
-  if (!args.calibration_yaml.empty()) sequence_options.calibration = io::read_calibration_yaml(args.calibration_yaml);
-  if (!args.preset.empty()) sequence_options.calibration = io::calibration_preset(args.preset);
+  if (!args.calibration_yaml.empty()) {
+    sequence_options.calibration = io::read_calibration_yaml(args.calibration_yaml);
+    sequence_options.calibration_source = args.calibration_yaml;
+  }
+  if (!args.preset.empty()) {
+    sequence_options.calibration = io::calibration_preset(args.preset);
+    sequence_options.calibration_source = "--preset " + args.preset;
+  }
   const std::unique_ptr<io::Sequence> sequence = io::open_sequence(args.sequence, sequence_options);
   if (sequence->size() == 0) throw std::runtime_error("sequence " + args.sequence + " holds no frames");
   if (!args.plot_png.empty() && !sequence->ground_truth()) {
     throw std::runtime_error("--plot needs ground truth, and sequence " + args.sequence + " has none");
   }
   const io::Calibration& calibration = *sequence->calibration();
+  check_calibration_fits(*sequence, args.sequence);
 
   slam::TrackerOptions options;
   // One tick is one frame of the camera's nominal rate, as in the reference (its noise values are per frame).
@@ -162,7 +215,7 @@ void run_sequence(const RunArgs& args) {
   options.map.max_feature_age = args.max_feature_age;
   options.ransac.seed = args.seed;
   options.ransac.inlier_threshold_px = args.ransac_threshold_px;
-  slam::Tracker tracker(calibration, options);
+  slam::Tracker tracker = make_tracker(calibration, options, *sequence);
 
   const viz::FrameSelection overlay_frames =
       args.viz_frames.empty() ? viz::FrameSelection() : viz::FrameSelection::parse(args.viz_frames);
@@ -178,6 +231,7 @@ void run_sequence(const RunArgs& args) {
   }
 
   eval::Trajectory trajectory;
+  std::size_t bad_frames = 0;
   std::vector<FrameRecord> frames;
   frames.reserve(sequence->size());
   std::optional<ProgressBar> progress;
@@ -195,6 +249,7 @@ void run_sequence(const RunArgs& args) {
           overlays->write(frame.index, viz::draw_tracking_overlay(frame.image, frame.detections, frame.observations,
                                                                   frame.result.stats));
         }
+        warn_of_bad_frame(*sequence, frame, calibration, bad_frames);
         if (progress) progress->update(frame.index + 1, frame.index + 1 - frames.size());
       },
       &g_interrupted);

@@ -102,7 +102,10 @@ void run(const SequenceArgs& args) {
   io::SequenceOptions options;
   options.require_calibration = false;  // inspecting: report a missing calibration instead of failing
   options.fps = args.fps;
-  if (!args.calibration.empty()) options.calibration = io::load_calibration(args.calibration);
+  if (!args.calibration.empty()) {
+    options.calibration = io::load_calibration(args.calibration);
+    options.calibration_source = args.calibration;
+  }
   const std::unique_ptr<io::Sequence> sequence = io::open_sequence(args.path, options);
   if (args.json) {
     print_json(*sequence);

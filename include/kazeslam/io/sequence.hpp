@@ -46,6 +46,8 @@ struct FrameLoad {
 struct SequenceOptions {
   // Replaces whatever the dataset carries (its YAML, EuRoC's sensor.yaml, the preset of a TUM folder name).
   std::optional<Calibration> calibration;
+  // Where that calibration came from, as Sequence::calibration_source() then says ("--preset fr2").
+  std::string calibration_source = "caller";
   // The frame rate of an image folder (else calibration->fps); for a video it replaces the file's timing.
   std::optional<double> fps;
   // When false, a sequence for which no calibration is known opens with calibration() == nullptr, so that

@@ -14,7 +14,7 @@ class PinholeCamera {
  public:
   // The calibration's intrinsics and image size (its frame rate is not the camera model's concern).
   // Throws std::invalid_argument naming the field when a value is not finite or fx, fy, width, height
-  // are not positive.
+  // are not positive, and naming the pixel when the distortion cannot be inverted inside the image.
   explicit PinholeCamera(const io::Calibration& calibration);
 
   const io::Calibration& calibration() const { return calibration_; }
