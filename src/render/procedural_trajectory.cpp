@@ -60,8 +60,9 @@ class Motion {
 }  // namespace
 
 eval::Trajectory procedural_trajectory(double duration_s, std::uint64_t seed) {
-  if (!(duration_s >= 1.0)) {
-    throw std::invalid_argument("the procedural path needs a duration of at least 1 s, got " +
+  if (!(duration_s >= 1.0 && duration_s <= kMaxProceduralSeconds)) {
+    throw std::invalid_argument("the procedural path needs a duration of 1 to " +
+                                std::to_string(static_cast<int>(kMaxProceduralSeconds)) + " s, got " +
                                 std::to_string(duration_s));
   }
   detail::Random random(detail::hash_combine(seed, 0x70617468ULL));

@@ -46,8 +46,12 @@ std::string range_text(const eval::Trajectory& trajectory) {
 
 void validate(const RenderOptions& options) {
   const auto fail = [](const std::string& message) { throw std::invalid_argument("render options: " + message); };
-  if (!(options.exposure_s >= 0.0)) fail("exposure must be zero or positive");
-  if (!(options.noise_sigma >= 0.0)) fail("noise sigma must be zero or positive");
+  if (!(options.exposure_s >= 0.0 && std::isfinite(options.exposure_s))) {
+    fail("exposure must be zero or positive and finite, got " + std::to_string(options.exposure_s) + " s");
+  }
+  if (!(options.noise_sigma >= 0.0 && std::isfinite(options.noise_sigma))) {
+    fail("noise sigma must be zero or positive and finite, got " + std::to_string(options.noise_sigma));
+  }
   if (options.max_frames < 0) fail("max frames must be zero (all) or positive");
   if (!(options.max_blur_step_px > 0.0)) fail("max blur step must be positive");
   if (options.max_subframes < 1) fail("max subframes must be at least 1");

@@ -1,6 +1,7 @@
 // Whole sequences: the TUM folder layout, poses read back, determinism, the built-in path and the room.
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "kazeslam/render/scene.hpp"
 #include "kazeslam/render/sequence.hpp"
 #include "render/render_fixtures.hpp"
+#include "support/exception_message.hpp"
 #include "support/test_data.hpp"
 
 namespace kazeslam::render {
@@ -201,6 +203,18 @@ TEST_F(Sequence, ErrorsNameTheProblem) {
   RenderOptions negative = small_options({});
   negative.exposure_s = -1.0;
   EXPECT_THROW(render_sequence(trajectory, {}, negative, dir_ / "never"), std::invalid_argument);
+  // Infinite values once rendered black frames (noise) or unblurred ones (exposure) without a word.
+  RenderOptions infinite_exposure = small_options({});
+  infinite_exposure.exposure_s = std::numeric_limits<double>::infinity();
+  EXPECT_NE(kazeslam::test::message_of<std::invalid_argument>([&] {
+              render_sequence(trajectory, {}, infinite_exposure, dir_ / "never");
+            }).find("exposure must be zero or positive and finite, got inf"),
+            std::string::npos);
+  RenderOptions infinite_noise = small_options({});
+  infinite_noise.noise_sigma = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(render_sequence(trajectory, {}, infinite_noise, dir_ / "never"), std::invalid_argument);
+  EXPECT_NE(kazeslam::test::message_of<std::invalid_argument>([] { procedural_trajectory(1e12, 1); }).find("1 to 3600 s"),
+            std::string::npos);
 }
 
 TEST(ProceduralTrajectory, HandHeldWithFastTurns) {

@@ -71,7 +71,8 @@ SequenceSummary render_sequence(const eval::Trajectory& trajectory, const std::v
 // from stamp 0, z up, the camera at about 1.5 m looking roughly horizontally; smooth wandering of position
 // (about +-0.6 m) and heading, a small tremor, and every few seconds a fast turn of 40-90 degrees (up to
 // about 150 deg/s). The same seed gives the same path. Throws std::invalid_argument for a duration below
-// one second.
+// one second or above kMaxProceduralSeconds (an hour: 360 000 poses; longer ones were only ever typos).
+inline constexpr double kMaxProceduralSeconds = 3600.0;
 eval::Trajectory procedural_trajectory(double duration_s, std::uint64_t seed);
 
 }  // namespace kazeslam::render
