@@ -9,6 +9,11 @@
 namespace kazeslam::io {
 
 void write_image(const std::filesystem::path& path, const cv::Mat& image) {
+  // OpenCV's own message for this names neither the file nor the extension.
+  if (!cv::haveImageWriter(path.string())) {
+    throw std::runtime_error("cannot write image " + path.string() + ": no image format for the extension '" +
+                             path.extension().string() + "' (.png, .jpg, .pgm, .ppm, .bmp, .tiff ...)");
+  }
   bool written = false;
   try {
     written = cv::imwrite(path.string(), image);

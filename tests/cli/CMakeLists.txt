@@ -47,6 +47,14 @@ add_test(NAME cli.detect.unknown_opencl_schedule COMMAND ${kazeslam_cli} detect 
 set_tests_properties(cli.detect.unknown_opencl_schedule PROPERTIES
   PASS_REGULAR_EXPRESSION "kazeslam: error: unknown OpenCL schedule 'tiles' \\(expected auto, bands or images\\)")
 
+add_test(NAME cli.detect.draw_with_unknown_extension COMMAND ${kazeslam_cli} detect ${graf1} --repeat 1 --draw ${CMAKE_CURRENT_BINARY_DIR}/keypoints.xyz)
+set_tests_properties(cli.detect.draw_with_unknown_extension PROPERTIES
+  PASS_REGULAR_EXPRESSION "cannot write image [^ ]*keypoints.xyz: no image format for the extension '.xyz'")
+
+add_test(NAME cli.detect.negative_width COMMAND ${kazeslam_cli} detect ${graf1} --width -5 --height 100)
+set_tests_properties(cli.detect.negative_width PROPERTIES
+  PASS_REGULAR_EXPRESSION "--width and --height go together and must be positive, got -5x100")
+
 add_test(NAME cli.detect.too_many_threads COMMAND ${kazeslam_cli} detect ${graf1} --threads 2147483647)
 set_tests_properties(cli.detect.too_many_threads PROPERTIES
   PASS_REGULAR_EXPRESSION "--threads: Value 2147483647 not in range 0 to 1024")

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
+#include "kazeslam/io/image_file.hpp"
 #include "kazeslam/scalespace/detector.hpp"
 #include "options_cli.hpp"
 #include "timing.hpp"
@@ -35,10 +36,19 @@ struct DetectArgs {
 
 cv::Mat load_image(const DetectArgs& args) {
   if (!std::filesystem::exists(args.image)) throw std::runtime_error("image not found: " + args.image);
-  cv::Mat grey = cv::imread(args.image, cv::IMREAD_GRAYSCALE);
+  cv::Mat grey;
+  try {
+    grey = cv::imread(args.image, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {  // a header claiming more pixels than OpenCV reads, say
+    throw std::runtime_error("cannot decode image: " + args.image + ": " + e.what());
+  }
   if (grey.empty()) throw std::runtime_error("cannot decode image: " + args.image);
-  if ((args.width > 0) != (args.height > 0)) throw std::invalid_argument("--width and --height go together");
-  if (args.width > 0) cv::resize(grey, grey, cv::Size(args.width, args.height), 0, 0, cv::INTER_AREA);
+  if (args.width == 0 && args.height == 0) return grey;
+  if (args.width <= 0 || args.height <= 0) {
+    throw std::invalid_argument("--width and --height go together and must be positive, got " +
+                                std::to_string(args.width) + "x" + std::to_string(args.height));
+  }
+  cv::resize(grey, grey, cv::Size(args.width, args.height), 0, 0, cv::INTER_AREA);
   return grey;
 }
 
@@ -59,7 +69,7 @@ void draw(const std::string& path, const cv::Mat& grey, const scalespace::Keypoi
     const cv::Scalar colour = cv::Scalar(0, 255 - 50 * (kp.octave % 4), 60 * (kp.octave % 4));
     cv::circle(canvas, cv::Point2f(kp.x, kp.y), std::max(1, static_cast<int>(kp.size / 2)), colour, 1, cv::LINE_AA);
   }
-  if (!cv::imwrite(path, canvas)) throw std::runtime_error("cannot write " + path);
+  io::write_image(path, canvas);
 }
 
 void run(const DetectArgs& args) {

@@ -8,8 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "kazeslam/io/image_file.hpp"
 
 namespace kazeslam::cli {
 
@@ -220,7 +221,7 @@ void plot_trajectory_errors(const std::string& path, const eval::Trajectory& gro
   put_text(canvas, "rmse " + format_number(statistics.rmse, 4) + " m",
            {time.last_pixel + 8, rmse_y + 5}, kRmseRed);
 
-  if (!cv::imwrite(path, canvas)) throw std::runtime_error("cannot write " + path);
+  io::write_image(path, canvas);
 }
 
 }  // namespace kazeslam::cli
