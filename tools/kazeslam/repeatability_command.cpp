@@ -99,7 +99,12 @@ Sequence locate_sequence(const std::filesystem::path& directory) {
 }
 
 cv::Mat load_grey(const std::filesystem::path& path) {
-  cv::Mat grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+  cv::Mat grey;
+  try {
+    grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("cannot decode image: " + path.string() + ": " + e.what());
+  }
   if (grey.empty()) throw std::runtime_error("cannot decode image: " + path.string());
   return grey;
 }
@@ -121,7 +126,13 @@ std::vector<DetectorRow> evaluate(const Sequence& sequence, const RepeatabilityA
     std::array<std::vector<cv::KeyPoint>, kImagesPerSequence> keypoints;
     DetectorRow row{name, {}, {}};
     for (std::size_t i = 0; i < images.size(); ++i) {
-      detector->detect(images[i], keypoints[i]);
+      try {
+        detector->detect(images[i], keypoints[i]);
+      } catch (const cv::Exception& e) {  // OpenCV's detectors assert on images too small for their pyramids
+        throw std::runtime_error(name + " failed on " + sequence.images[i].string() + " (" +
+                                 std::to_string(images[i].cols) + "x" + std::to_string(images[i].rows) + "): " +
+                                 e.what());
+      }
       keep_strongest(keypoints[i], args.max_keypoints);
       row.keypoints[i] = keypoints[i].size();
     }
