@@ -26,7 +26,9 @@ void require_sorted(std::span<const double> stamps, const char* name) {
 std::vector<StampPair> associate(std::span<const double> first, std::span<const double> second,
                                  const AssociationOptions& options) {
   if (!(options.max_difference > 0.0) || !std::isfinite(options.offset)) {
-    throw std::invalid_argument("associate: max difference must be positive and the offset finite");
+    throw std::invalid_argument("associate: the max difference must be positive and the offset finite, got " +
+                                std::to_string(options.max_difference) + " s and " + std::to_string(options.offset) +
+                                " s");
   }
   require_sorted(first, "first");
   require_sorted(second, "second");

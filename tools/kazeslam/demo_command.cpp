@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "kazeslam/io/calibration.hpp"
 #include "kazeslam/render/sequence.hpp"
+#include "kazeslam/slam/detector.hpp"
 #include "run_sequence.hpp"
 
 namespace kazeslam::cli {
@@ -26,6 +27,7 @@ void run(const DemoArgs& args) {
   namespace fs = std::filesystem;
   const fs::path out(args.out);
   const fs::path sequence = out / "sequence";
+  slam::make_detector(args.detector);  // an unknown name is refused before the render, not after it
   render::RenderOptions options;
   options.calibration = io::calibration_preset("fr1");
   options.exposure_s = args.exposure_s;

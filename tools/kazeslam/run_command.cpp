@@ -149,6 +149,23 @@ slam::Tracker make_tracker(const io::Calibration& calibration, const slam::Track
   }
 }
 
+// Real-time playback waits for each frame's stamp, however far ahead it lies: a gap of hours in the
+// stamps, or a tiny --speed, would look like a hang.
+constexpr double kLongWaitSeconds = 10.0;
+
+void warn_of_long_waits(const io::Sequence& sequence, const pipeline::PipelineOptions& options) {
+  const std::vector<double>& stamps = sequence.timestamps();
+  const std::size_t frames = options.max_frames > 0 ? std::min(options.max_frames, stamps.size()) : stamps.size();
+  for (std::size_t i = 1; i < frames; ++i) {
+    const double wait = (stamps[i] - stamps[i - 1]) / options.playback_speed;
+    if (wait > kLongWaitSeconds) {
+      std::cerr << "kazeslam: real time: frame " << i << " arrives " << wait << " s after frame " << i - 1
+                << "; the playback waits for it (--speed plays faster)\n";
+      return;
+    }
+  }
+}
+
 // Frames that could not be read, or not tracked for their size, are named on stderr (the first
 // kMaxBadFrameWarnings of them; --stats lists every frame's issues).
 constexpr std::size_t kMaxBadFrameWarnings = 10;
@@ -206,6 +223,7 @@ void run_sequence(const RunArgs& args) {
   }
   const io::Calibration& calibration = *sequence->calibration();
   check_calibration_fits(*sequence, args.sequence);
+  if (args.realtime) warn_of_long_waits(*sequence, pipeline_options);
 
   slam::TrackerOptions options;
   // One tick is one frame of the camera's nominal rate, as in the reference (its noise values are per frame).

@@ -124,7 +124,7 @@ void add_sequence_command(CLI::App& app) {
   cmd->add_option("--calibration", args->calibration, "Camera to use: a preset (fr1, fr2, fr3) or a YAML file "
                                                       "in ORB-SLAM's layout; replaces the dataset's");
   cmd->add_option("--fps", args->fps, "Frame rate of an image folder; for a video, replaces its own timing")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 100000.0));
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->callback([args] { run(*args); });
 }
