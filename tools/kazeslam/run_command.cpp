@@ -140,10 +140,11 @@ void check_calibration_fits(io::Sequence& sequence, const std::string& path) {
                            " images (--calib or --preset give another)");
 }
 
-slam::Tracker make_tracker(const io::Calibration& calibration, const slam::TrackerOptions& options,
-                           const io::Sequence& sequence) {
+// The camera model's own checks (finite intrinsics, a distortion that inverts inside the image), with the
+// calibration's origin in the message.
+void check_camera(const io::Sequence& sequence) {
   try {
-    return slam::Tracker(calibration, options);
+    const slam::PinholeCamera camera(*sequence.calibration());
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("calibration (" + sequence.calibration_source() + "): " + e.what());
   }
@@ -223,6 +224,7 @@ void run_sequence(const RunArgs& args) {
   }
   const io::Calibration& calibration = *sequence->calibration();
   check_calibration_fits(*sequence, args.sequence);
+  check_camera(*sequence);
   if (args.realtime) warn_of_long_waits(*sequence, pipeline_options);
 
   slam::TrackerOptions options;
@@ -233,7 +235,7 @@ void run_sequence(const RunArgs& args) {
   options.map.max_feature_age = args.max_feature_age;
   options.ransac.seed = args.seed;
   options.ransac.inlier_threshold_px = args.ransac_threshold_px;
-  slam::Tracker tracker = make_tracker(calibration, options, *sequence);
+  slam::Tracker tracker(calibration, options);
 
   const viz::FrameSelection overlay_frames =
       args.viz_frames.empty() ? viz::FrameSelection() : viz::FrameSelection::parse(args.viz_frames);
