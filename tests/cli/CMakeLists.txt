@@ -55,6 +55,10 @@ add_test(NAME cli.detect.negative_width COMMAND ${kazeslam_cli} detect ${graf1} 
 set_tests_properties(cli.detect.negative_width PROPERTIES
   PASS_REGULAR_EXPRESSION "--width and --height go together and must be positive, got -5x100")
 
+add_test(NAME cli.unknown_subcommand COMMAND ${kazeslam_cli} detekt ${graf1})
+set_tests_properties(cli.unknown_subcommand PROPERTIES
+  PASS_REGULAR_EXPRESSION "kazeslam: error: unknown subcommand 'detekt' \\(expected one of detect, repeatability, eval, sequence, render, run, demo\\)")
+
 add_test(NAME cli.detect.too_many_threads COMMAND ${kazeslam_cli} detect ${graf1} --threads 2147483647)
 set_tests_properties(cli.detect.too_many_threads PROPERTIES
   PASS_REGULAR_EXPRESSION "--threads: Value 2147483647 not in range 0 to 1024")

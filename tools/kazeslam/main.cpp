@@ -1,5 +1,6 @@
 #include <exception>
 #include <iostream>
+#include <string>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -35,6 +36,15 @@ int main(int argc, char** argv) {
   kazeslam::cli::add_render_command(app);
   kazeslam::cli::add_run_command(app);
   kazeslam::cli::add_demo_command(app);
+  try {
+    // CLI11 answers an unknown first word with "A subcommand is required", which does not say which.
+    if (argc > 1 && argv[1][0] != '-') app.get_subcommand(argv[1]);
+  } catch (const CLI::OptionNotFound&) {
+    std::string known;
+    for (const CLI::App* command : app.get_subcommands({})) known += (known.empty() ? "" : ", ") + command->get_name();
+    std::cerr << "kazeslam: error: unknown subcommand '" << argv[1] << "' (expected one of " << known << ")\n";
+    return 1;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
