@@ -9,6 +9,7 @@
 #include "kazeslam/io/calibration.hpp"
 #include "kazeslam/render/sequence.hpp"
 #include "kazeslam/slam/detector.hpp"
+#include "options_cli.hpp"
 #include "run_sequence.hpp"
 
 namespace kazeslam::cli {
@@ -57,7 +58,9 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--duration", args->duration_s, "Seconds of the built-in path")->capture_default_str();
   cmd->add_option("--exposure", args->exposure_s, "Exposure time in seconds (motion blur)")->capture_default_str();
   cmd->add_option("--detector", args->detector, "akaze, fast, orb or harris")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of the scene, the noise and the path")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the scene, the noise and the path")
+      ->check(seed_range())
+      ->capture_default_str();
   cmd->callback([args] { run(*args); });
 }
 

@@ -1,4 +1,4 @@
-// Command-line options shared by the subcommands that run the detector.
+// Command-line options shared by the subcommands: the detector's, and the range of a seed.
 #pragma once
 
 #include <string>
@@ -20,5 +20,8 @@ struct DetectorOptionsCli {
   // Applies the parsed names and validates; throws std::invalid_argument naming a bad value.
   scalespace::DetectorOptions finish() const;
 };
+
+// The values a 64-bit seed takes: CLI11 wrapped -1 round to 2^64 - 1 and clamped larger numbers there.
+inline CLI::Range seed_range() { return CLI::Range(0.0, 18446744073709551615.0); }
 
 }  // namespace kazeslam::cli

@@ -18,6 +18,7 @@
 #include "kazeslam/io/calibration.hpp"
 #include "kazeslam/io/sequence.hpp"
 #include "kazeslam/render/sequence.hpp"
+#include "options_cli.hpp"
 #include "timing.hpp"
 
 namespace kazeslam::cli {
@@ -137,7 +138,9 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--exposure", options.exposure_s, "Exposure time in seconds (motion blur; 0: sharp)")
       ->capture_default_str();
   cmd->add_option("--noise", options.noise_sigma, "Gaussian noise sigma in grey levels")->capture_default_str();
-  cmd->add_option("--seed", options.seed, "Seed of the scene, the noise and the built-in path")->capture_default_str();
+  cmd->add_option("--seed", options.seed, "Seed of the scene, the noise and the built-in path")
+      ->check(seed_range())
+      ->capture_default_str();
   cmd->add_option("--max-frames", options.max_frames, "Render at most the first N frames (0: all)")
       ->capture_default_str();
   cmd->add_option("--textures", options.textures_dir, "Folder of photographs for the walls (default: opencv-doc)");

@@ -214,7 +214,8 @@ void add_repeatability_command(CLI::App& app) {
   cmd->add_option("--detectors", args->detectors, std::string("Comma-separated: ") + kDetectorNames)
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--backend", args->backend, "Scale-space backend of the akaze detector: reference, cpu, opencl or auto")
+  cmd->add_option("--backend", args->backend,
+                  "Scale-space backend of the akaze detector: reference, cpu, opencl or auto")
       ->capture_default_str();
   cmd->add_option("--max-keypoints", args->max_keypoints,
                   "Keep each detector's N strongest by response (0: each detector's own defaults)")

@@ -23,6 +23,7 @@
 #include "kazeslam/slam/tracker.hpp"
 #include "kazeslam/viz/frame_selection.hpp"
 #include "kazeslam/viz/overlay.hpp"
+#include "options_cli.hpp"
 #include "progress_bar.hpp"
 #include "run_sequence.hpp"
 #include "timing.hpp"
@@ -379,7 +380,9 @@ void add_run_command(CLI::App& app) {
                   "Initialise features up to 25 + this many measured, so that one detection serves several frames")
       ->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "Track only the first N frames (0: all)")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of 1-point RANSAC's hypotheses")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of 1-point RANSAC's hypotheses")
+      ->check(seed_range())
+      ->capture_default_str();
   cmd->add_option("--ransac-threshold", args->ransac_threshold_px,
                   "1-point RANSAC: reprojection distance of a low-innovation inlier, pixels")
       ->capture_default_str();
