@@ -55,20 +55,37 @@ in_list() {
   return 1
 }
 
+# need_value OPTION ARGS...: an error naming OPTION when no value follows it (another option, or the end).
+need_value() {
+  (($# >= 2)) && [[ -n "$2" && "$2" != --* ]] || die "$1 needs a value"
+}
+
+# to_seconds OPTION VALUE NAME: sets the variable NAME to VALUE as seconds with 3 decimals, the
+# precision that names the render folders; a finer value is refused rather than silently merged with its
+# rounded neighbour.
+to_seconds() {
+  [[ "$2" =~ ^[0-9]*\.?[0-9]+$ ]] || die "$1: '$2' is not a number of seconds"
+  local to_seconds_value  # a name no caller passes as NAME, which a local would hide
+  printf -v to_seconds_value '%.3f' "$2"
+  awk -v a="$2" -v b="$to_seconds_value" 'BEGIN { exit !(a == b) }' ||
+    die "$1: '$2' has more than 3 decimals (renders are named to the millisecond)"
+  printf -v "$3" '%s' "$to_seconds_value"
+}
+
 parse_args() {
   while (($#)); do
     case "$1" in
-      --build) BUILD=$(realpath -m "$2"); shift 2 ;;
-      --out) OUT=$(realpath -m "$2"); shift 2 ;;
-      --max-frames) MAX_FRAMES=$2; shift 2 ;;
-      --exposures) EXPOSURES=$2; shift 2 ;;
-      --seeds) SEEDS=$2; shift 2 ;;
-      --shared) SHARED=$(realpath -m "$2"); shift 2 ;;
-      --results) RESULTS=$(realpath -m "$2"); shift 2 ;;
-      --figure-exposure) FIGURE_EXPOSURE=$2; shift 2 ;;
-      --timing-exposure) TIMING_EXPOSURE=$2; shift 2 ;;
-      --timing-frames) TIMING_FRAMES=$2; shift 2 ;;
-      --timing-repeats) TIMING_REPEATS=$2; shift 2 ;;
+      --build) need_value "$@"; BUILD=$(realpath -m "$2"); shift 2 ;;
+      --out) need_value "$@"; OUT=$(realpath -m "$2"); shift 2 ;;
+      --max-frames) need_value "$@"; MAX_FRAMES=$2; shift 2 ;;
+      --exposures) need_value "$@"; EXPOSURES=$2; shift 2 ;;
+      --seeds) need_value "$@"; SEEDS=$2; shift 2 ;;
+      --shared) need_value "$@"; SHARED=$(realpath -m "$2"); shift 2 ;;
+      --results) need_value "$@"; RESULTS=$(realpath -m "$2"); shift 2 ;;
+      --figure-exposure) need_value "$@"; FIGURE_EXPOSURE=$2; shift 2 ;;
+      --timing-exposure) need_value "$@"; TIMING_EXPOSURE=$2; shift 2 ;;
+      --timing-frames) need_value "$@"; TIMING_FRAMES=$2; shift 2 ;;
+      --timing-repeats) need_value "$@"; TIMING_REPEATS=$2; shift 2 ;;
       --no-build) DO_BUILD=0; shift ;;
       -h|--help) usage; exit 0 ;;
       *) usage >&2; die "unknown option '$1'" ;;
@@ -77,22 +94,21 @@ parse_args() {
   [[ -n "$OUT" ]] || OUT="$BUILD/experiments"
   SHARED=$(realpath -m "$SHARED")
   [[ "$MAX_FRAMES" =~ ^[0-9]+$ ]] || die "--max-frames wants a whole number, got '$MAX_FRAMES'"
-  [[ "$TIMING_FRAMES" =~ ^[1-9][0-9]*$ ]] || die "--timing-frames wants a positive number"
-  [[ "$TIMING_REPEATS" =~ ^[1-9][0-9]*$ ]] || die "--timing-repeats wants a positive number"
+  [[ "$TIMING_FRAMES" =~ ^[1-9][0-9]*$ ]] || die "--timing-frames wants a positive number, got '$TIMING_FRAMES'"
+  [[ "$TIMING_REPEATS" =~ ^[1-9][0-9]*$ ]] || die "--timing-repeats wants a positive number, got '$TIMING_REPEATS'"
 
-  # Exposures are normalised to 3 decimals: they name folders and must compare equal as text.
-  local e list=()
+  local e rounded list=()
   for e in $EXPOSURES; do
-    [[ "$e" =~ ^[0-9]*\.?[0-9]+$ ]] || die "--exposures: '$e' is not a number of seconds"
-    list+=("$(printf '%.3f' "$e")")
+    to_seconds --exposures "$e" rounded
+    list+=("$rounded")
   done
   ((${#list[@]})) || die "--exposures is empty"
   mapfile -t EXPOSURE_LIST < <(printf '%s\n' "${list[@]}" | sort -n -u)
-  # RANSAC seeds: whole numbers, each once, in the order given.
+  # RANSAC seeds: whole numbers below 2^63 (bash's arithmetic), each once, in the order given.
   local s
   SEED_LIST=()
   for s in $SEEDS; do
-    [[ "$s" =~ ^[0-9]+$ ]] || die "--seeds: '$s' is not a whole number"
+    [[ "$s" =~ ^[0-9]{1,18}$ ]] || die "--seeds: '$s' is not a whole number below 10^18"
     s=$((10#$s))
     in_list "$s" "${SEED_LIST[@]}" || SEED_LIST+=("$s")
   done
@@ -100,8 +116,8 @@ parse_args() {
   # The figures and the timing runs use a blurred render; by default the longest exposure, which the
   # accuracy runs render anyway, so that they cost no extra render.
   local longest=${EXPOSURE_LIST[-1]}
-  FIGURE_EXPOSURE=$(printf '%.3f' "${FIGURE_EXPOSURE:-$longest}")
-  TIMING_EXPOSURE=$(printf '%.3f' "${TIMING_EXPOSURE:-$longest}")
+  to_seconds --figure-exposure "${FIGURE_EXPOSURE:-$longest}" FIGURE_EXPOSURE
+  to_seconds --timing-exposure "${TIMING_EXPOSURE:-$longest}" TIMING_EXPOSURE
   for e in "$FIGURE_EXPOSURE" "$TIMING_EXPOSURE"; do
     in_list "$e" "${EXPOSURE_LIST[@]}" || die "exposure $e (figures/timing) is not in --exposures"
   done
@@ -126,13 +142,22 @@ check_inputs() {
   [[ -f "$REPORT_PY" ]] || die "missing $REPORT_PY"
 }
 
+# Before anything is written to --out (a mistyped --build must not empty an earlier run's manifest).
+check_build_tree() {
+  if ((DO_BUILD)); then
+    [[ -f "$BUILD/CMakeCache.txt" ]] ||
+      die "$BUILD is not a configured build tree (cmake -S . -B $BUILD -G Ninja -DCMAKE_BUILD_TYPE=Release)"
+  else
+    [[ -x "$BUILD/tools/kazeslam/kazeslam" ]] ||
+      die "$BUILD/tools/kazeslam/kazeslam not found: build it (cmake --build $BUILD --target kazeslam)"
+  fi
+}
+
 # Builds the kazeslam target. Another engineer may be building in the same tree: a failed build is
 # retried a few times (ninja refuses while the tree is locked), and only then reported.
 build_tool() {
   KAZESLAM="$BUILD/tools/kazeslam/kazeslam"
   if ((DO_BUILD)); then
-    [[ -f "$BUILD/CMakeCache.txt" ]] ||
-      die "$BUILD is not a configured build tree (cmake -S . -B $BUILD -G Ninja -DCMAKE_BUILD_TYPE=Release)"
     local try
     for try in 1 2 3 4 5; do
       if cmake --build "$BUILD" -j1 --target kazeslam >"$OUT/build.log" 2>&1; then break; fi
@@ -430,6 +455,7 @@ main() {
   INVOCATION="bash tools/experiments.sh$(printf ' %q' "$@")"
   parse_args "$@"
   check_inputs
+  check_build_tree
   mkdir -p "$OUT"
   : >"$OUT/commands.txt"
   : >"$OUT/manifest.tsv"

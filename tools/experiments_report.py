@@ -411,12 +411,22 @@ def table(header, rows):
 
 # ------------------------------------------------------------------ the report
 
+class ReportError(Exception):
+    """Inputs the report cannot be made from; main() prints it as one line."""
+
+
 class Report:
     def __init__(self, out, results):
         self.out = out
         self.results = results
         self.meta = read_meta(out)
         self.runs = read_manifest(out)
+        if not any(r["kind"] == "accuracy" for r in self.runs):
+            # What a run stopped before its first tracking leaves; writing it would replace the results.
+            raise ReportError(f"{os.path.join(out, 'manifest.tsv')} lists no accuracy run: {results} left as it is")
+        for key in ("exposures", "sequences"):
+            if key not in self.meta:
+                raise ReportError(f"{os.path.join(out, 'meta.txt')} has no '{key}' line")
         self.exposures = self.meta["exposures"].split()
         self.sequences = self.meta["sequences"].split()
         self.seeds = self.meta.get("seeds", "1").split()
@@ -1181,16 +1191,24 @@ def main():
     shrink.add_argument("src")
     shrink.add_argument("dst")
     args = parser.parse_args()
-    if args.command == "report":
-        Report(args.out, args.results).write()
-    elif args.command == "pick-frame":
-        print(pick_frame(args.stats))
-    elif args.command == "median-seed":
-        run = median_run([r for r in read_manifest(args.out) if r["kind"] == "accuracy" and
-                          (r["seq"], r["exposure"], r["detector"]) == (args.seq, args.exposure, args.detector)])
-        print(run["seed"] if run else "")
-    else:
-        shrink_png(args.src, args.dst)
+    try:
+        if args.command == "report":
+            Report(args.out, args.results).write()
+        elif args.command == "pick-frame":
+            print(pick_frame(args.stats))
+        elif args.command == "median-seed":
+            run = median_run([r for r in read_manifest(args.out) if r["kind"] == "accuracy" and
+                              (r["seq"], r["exposure"], r["detector"]) == (args.seq, args.exposure, args.detector)])
+            print(run["seed"] if run else "")
+        else:
+            shrink_png(args.src, args.dst)
+    except ReportError as e:
+        sys.exit(f"experiments_report.py {args.command}: {e}")
+    except OSError as e:
+        sys.exit(f"experiments_report.py {args.command}: {e.filename}: {e.strerror}")
+    except (KeyError, ValueError) as e:
+        # A manifest, stats file or JSON of another shape than experiments.sh writes.
+        sys.exit(f"experiments_report.py {args.command}: unexpected input ({type(e).__name__}: {e})")
 
 
 if __name__ == "__main__":
