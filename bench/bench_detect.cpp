@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -34,18 +35,38 @@ struct Size {
 };
 constexpr Size kSizes[] = {{320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
 
-// graf1.png from opencv-doc, resized (area) to the size; a textured synthetic image when it is absent.
+std::string graf1_path() { return std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png"; }
+
+// graf1.png from opencv-doc, or, when it cannot be read, noise blurred at several scales (keypoints at
+// every size of the benchmark):
+// the run's context names which (main()), since the two give other times.
+const cv::Mat& source_image() {
+  static const cv::Mat image = [] {
+    cv::Mat grey = cv::imread(graf1_path(), cv::IMREAD_GRAYSCALE);
+    if (!grey.empty()) return grey;
+    // Noise blurred at three scales and summed, contrast stretched: structure at every octave.
+    cv::Mat1f sum(480, 640, 0.0f);
+    cv::RNG random(1);
+    for (const double sigma : {2.0, 6.0, 18.0}) {
+      cv::Mat1f noise(sum.size());
+      random.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+      cv::GaussianBlur(noise, noise, cv::Size(0, 0), sigma);
+      cv::normalize(noise, noise, 0.0, 1.0, cv::NORM_MINMAX);
+      sum += noise;
+    }
+    cv::normalize(sum, sum, 0.0, 255.0, cv::NORM_MINMAX);
+    sum.convertTo(grey, CV_8U);
+    return grey;
+  }();
+  return image;
+}
+
+// The source image resized (area) to the size.
 const cv::Mat& image_of_size(int width, int height) {
   static std::map<std::pair<int, int>, cv::Mat> cache;
   cv::Mat& image = cache[{width, height}];
   if (image.empty()) {
-    const std::string path = std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png";
-    cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) {
-      grey.create(480, 640, CV_8U);
-      cv::randu(grey, 0, 255);
-      cv::GaussianBlur(grey, grey, cv::Size(0, 0), 3.0);
-    }
+    const cv::Mat& grey = source_image();
     cv::resize(grey, image, cv::Size(width, height), 0, 0, grey.cols > width ? cv::INTER_AREA : cv::INTER_LINEAR);
   }
   return image;
@@ -157,6 +178,9 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
+  const bool graf1 = !cv::imread(graf1_path(), cv::IMREAD_GRAYSCALE).empty();
+  if (!graf1) std::cerr << "bench_detect: " << graf1_path() << " cannot be read: timing noise blurred at three scales instead\n";
+  benchmark::AddCustomContext("image", graf1 ? graf1_path() : "synthetic (noise blurred at three scales; graf1.png not found)");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
