@@ -147,7 +147,7 @@ def main():
     if not results:
         sys.exit(f"bench_report.py: {path}: no benchmark results")
     print(f"Machine: {context.get('num_cpus', '?')} CPUs at {context.get('mhz_per_cpu', '?')} MHz, "
-          f"{context.get('date', '')}\n")
+          f"{context.get('date', '')}" + (f"; image {context['image']}" if "image" in context else "") + "\n")
     for size, detectors in results.items():
         print_size(size, detectors)
 
