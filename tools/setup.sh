@@ -2,6 +2,12 @@
 # Installs every Debian package kazeslam needs to build, test and benchmark.
 # Non-interactive and idempotent: packages already present are left as they are.
 set -euo pipefail
+usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
+case "${1:-}" in
+  -h|--help) usage; exit 0 ;;
+  "") ;;
+  *) usage >&2; echo "$(basename "$0"): takes no arguments, got '$1'" >&2; exit 1 ;;
+esac
 
 packages=(
   build-essential cmake ninja-build pkg-config
