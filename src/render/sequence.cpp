@@ -71,11 +71,35 @@ eval::Trajectory ground_truth_at(const eval::Trajectory& trajectory, const std::
   return ground_truth;
 }
 
+constexpr const char* kRgbListHeader = "# color images (rendered by kazeslam render)";
+
+// A folder that holds an earlier render loses that render's frames, so that a shorter or re-formatted
+// render leaves no stale frames beside its list; a sequence that this renderer did not write is refused
+// rather than mixed with. Only the files the old list names, inside rgb/, are removed.
+void clear_earlier_render(const fs::path& out_dir) {
+  const fs::path list_path = out_dir / "rgb.txt";
+  if (!fs::exists(list_path)) return;
+  std::ifstream list(list_path);
+  std::string line;
+  if (!std::getline(list, line) || line != kRgbListHeader) {
+    throw std::runtime_error("output directory " + out_dir.string() + " holds a sequence that kazeslam render " +
+                             "did not write (" + list_path.string() + "): choose another --out");
+  }
+  while (std::getline(list, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string stamp, name;
+    if (!(fields >> stamp >> name) || name.rfind("rgb/", 0) != 0 || name.find("..") != std::string::npos) continue;
+    std::error_code ignored;  // a frame already gone is what we want
+    fs::remove(out_dir / name, ignored);
+  }
+}
+
 void write_rgb_list(const fs::path& path, const std::vector<std::string>& names, const std::vector<double>& stamps) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write image list " + path.string());
   out.imbue(std::locale::classic());
-  out << "# color images (rendered by kazeslam render)\n# timestamp filename\n";
+  out << kRgbListHeader << "\n# timestamp filename\n";
   for (std::size_t i = 0; i < names.size(); ++i) out << format_stamp(stamps[i]) << ' ' << names[i] << '\n';
   out.flush();
   if (!out) throw std::runtime_error("error while writing image list " + path.string());
@@ -120,6 +144,7 @@ SequenceSummary render_sequence(const eval::Trajectory& trajectory, const std::v
 
   // The files that do not depend on the images before the long part, so that an unwritable folder fails
   // at once.
+  clear_earlier_render(out_dir);
   io::create_directories(out_dir / "rgb", "output directory");
   io::write_calibration_yaml(out_dir / "calibration.yaml", calibration);
   eval::write_tum_trajectory(out_dir / "groundtruth.txt", ground_truth_at(trajectory, frames));

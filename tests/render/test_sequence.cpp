@@ -129,6 +129,36 @@ TEST_F(Sequence, PgmFramesHoldThePngFramesPixels) {
   EXPECT_THROW(parse_frame_format("jpg"), std::invalid_argument);
 }
 
+// A render into the folder of an earlier one leaves none of the earlier frames (they were left beside the
+// new list), and files of the user's own stay; a sequence another tool wrote is refused untouched.
+TEST_F(Sequence, ARenderReplacesAnEarlierOneAndRefusesForeignSequences) {
+  const eval::Trajectory trajectory = procedural_trajectory(2.0, 3);
+  RenderOptions options = small_options(make_texture_dir());
+  options.max_frames = 3;
+  const fs::path out = dir_ / "again";
+  render_sequence(trajectory, {}, options, out);
+  std::ofstream(out / "rgb" / "notes.txt") << "the user's own file";
+  options.max_frames = 2;
+  options.frame_format = FrameFormat::Pgm;
+  render_sequence(trajectory, {}, options, out);
+  std::vector<std::string> files;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out / "rgb")) {
+    files.push_back(entry.path().filename().string());
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"0.000000.pgm", "0.033333.pgm", "notes.txt"}));
+
+  const fs::path foreign = dir_ / "foreign";
+  fs::create_directories(foreign / "rgb");
+  std::ofstream(foreign / "rgb.txt") << "# color images\n# timestamp filename\n0.0 rgb/0.0.png\n";
+  std::ofstream(foreign / "rgb" / "0.0.png") << "a frame of a real dataset";
+  const std::string message =
+      kazeslam::test::message_of<std::runtime_error>([&] { render_sequence(trajectory, {}, options, foreign); });
+  EXPECT_NE(message.find("holds a sequence that kazeslam render did not write"), std::string::npos) << message;
+  EXPECT_TRUE(fs::exists(foreign / "rgb" / "0.0.png"));
+  EXPECT_FALSE(fs::exists(foreign / "calibration.yaml"));
+}
+
 TEST_F(Sequence, ThirtyHertzWithoutStamps) {
   const std::vector<double> stamps = frame_stamps(procedural_trajectory(2.0, 1), {}, 30.0);
   ASSERT_EQ(stamps.size(), 61u);

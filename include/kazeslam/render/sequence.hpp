@@ -61,8 +61,10 @@ std::vector<double> frame_stamps(const eval::Trajectory& trajectory, const std::
 //                     last frame, camera-to-world (TUM: optical centre, x right, y down, z forward)
 //   calibration.yaml  the camera in ORB-SLAM's settings layout (io::write_calibration_yaml)
 // The room is built around the whole trajectory, so a render limited by max_frames shows the same scene.
+// The frames of an earlier render into `out_dir` are removed first (those its rgb.txt lists).
 // Throws std::invalid_argument for bad options or stamps, std::runtime_error naming the path when `out_dir`
-// cannot be created or a file cannot be written, or when the textures cannot be loaded.
+// cannot be created or a file cannot be written, when it holds a sequence that this renderer did not
+// write, or when the textures cannot be loaded.
 SequenceSummary render_sequence(const eval::Trajectory& trajectory, const std::vector<double>& stamps,
                                 const RenderOptions& options, const std::filesystem::path& out_dir,
                                 const ProgressCallback& progress = {});
