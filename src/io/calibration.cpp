@@ -37,6 +37,9 @@ std::string key_of(std::string_view field) { return std::string(kKeyPrefix).appe
 class YamlReader {
  public:
   explicit YamlReader(const std::filesystem::path& path) : path_(path) {
+    if (std::filesystem::is_directory(path)) {
+      throw std::runtime_error("calibration file " + path.string() + " is a directory, not a YAML file");
+    }
     if (!std::filesystem::is_regular_file(path)) {
       throw std::runtime_error("calibration file not found: " + path.string());
     }
