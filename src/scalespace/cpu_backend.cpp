@@ -379,7 +379,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   void append_maxima(const ScaleSpacePlan& plan, std::size_t i, int y_begin, int y_end, std::vector<Candidate>& out) {
     const cv::Mat1f& r = levels_[i].response;
     const int border = plan.levels[i].border;
-    if (r.cols <= 2 * border) return;  // no column inside the border (a level narrower than it is tall)
+    if (r.cols <= 2 * border) return;  // no column inside the border: the level is at most two borders wide
     std::vector<std::uint32_t>& maxima = scratch_.local().maxima;
     maxima.resize(r.cols);
     for (int y = std::max(y_begin, border); y < std::min(y_end, r.rows - border); ++y) {
