@@ -35,15 +35,20 @@ struct Size {
 };
 constexpr Size kSizes[] = {{320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
 
-std::string graf1_path() { return std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png"; }
+// What the benchmarks detect in: graf1.png from opencv-doc, or, when it cannot be read, noise blurred at
+// several scales (keypoints at every size of the benchmark). The run's context names which (main()),
+// since the two give other times.
+struct SourceImage {
+  cv::Mat grey;
+  std::string name;  // the file, or what stands in for it
+};
 
-// graf1.png from opencv-doc, or, when it cannot be read, noise blurred at several scales (keypoints at
-// every size of the benchmark):
-// the run's context names which (main()), since the two give other times.
-const cv::Mat& source_image() {
-  static const cv::Mat image = [] {
-    cv::Mat grey = cv::imread(graf1_path(), cv::IMREAD_GRAYSCALE);
-    if (!grey.empty()) return grey;
+const SourceImage& source_image() {
+  static const SourceImage source = [] {
+    const std::string path = std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png";
+    cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (!grey.empty()) return SourceImage{grey, path};
+    std::cerr << "bench_detect: " << path << " cannot be read: timing noise blurred at three scales instead\n";
     // Noise blurred at three scales and summed, contrast stretched: structure at every octave.
     cv::Mat1f sum(480, 640, 0.0f);
     cv::RNG random(1);
@@ -56,9 +61,9 @@ const cv::Mat& source_image() {
     }
     cv::normalize(sum, sum, 0.0, 255.0, cv::NORM_MINMAX);
     sum.convertTo(grey, CV_8U);
-    return grey;
+    return SourceImage{grey, "synthetic (noise blurred at three scales; graf1.png not found)"};
   }();
-  return image;
+  return source;
 }
 
 // The source image resized (area) to the size.
@@ -66,7 +71,7 @@ const cv::Mat& image_of_size(int width, int height) {
   static std::map<std::pair<int, int>, cv::Mat> cache;
   cv::Mat& image = cache[{width, height}];
   if (image.empty()) {
-    const cv::Mat& grey = source_image();
+    const cv::Mat& grey = source_image().grey;
     cv::resize(grey, image, cv::Size(width, height), 0, 0, grey.cols > width ? cv::INTER_AREA : cv::INTER_LINEAR);
   }
   return image;
@@ -178,9 +183,7 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
-  const bool graf1 = !cv::imread(graf1_path(), cv::IMREAD_GRAYSCALE).empty();
-  if (!graf1) std::cerr << "bench_detect: " << graf1_path() << " cannot be read: timing noise blurred at three scales instead\n";
-  benchmark::AddCustomContext("image", graf1 ? graf1_path() : "synthetic (noise blurred at three scales; graf1.png not found)");
+  benchmark::AddCustomContext("image", source_image().name);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
