@@ -166,7 +166,6 @@ build_tool() {
       sleep 60
     done
   fi
-  [[ -x "$KAZESLAM" ]] || die "$KAZESLAM not found: build it (cmake --build $BUILD --target kazeslam)"
   # Runs use a copy: another engineer's rebuild of the shared tree during a long run must not change the
   # program half-way through the experiment.
   mkdir -p "$OUT/bin"
