@@ -55,7 +55,7 @@ CameraFramePoint camera_frame_point_with_jacobians(const Eigen::VectorXd& mean, 
 
 // H P H^T of one measurement from the four blocks of P that H touches, at the feature's fixed size.
 template <int FeatureSize>
-Eigen::Matrix2d projected_covariance(const Eigen::MatrixXd& p, const MeasurementPrediction& h) {
+Eigen::Matrix2d projected_covariance(const Eigen::Ref<const Eigen::MatrixXd>& p, const MeasurementPrediction& h) {
   const Eigen::Matrix<double, 2, FeatureSize> hf = h.feature_jacobian.leftCols<FeatureSize>();
   const Eigen::Matrix2d cross =
       h.camera_jacobian * p.block<cb::pose_size, FeatureSize>(0, h.feature_offset) * hf.transpose();
@@ -85,7 +85,7 @@ void with_feature_size(const MeasurementPrediction& h, Add&& add) {
 }
 
 // P H^T (n x 2m) from the two non-zero blocks of each measurement's H.
-Eigen::MatrixXd covariance_times_jacobian_transpose(const Eigen::MatrixXd& p, std::span<const Match> matches,
+Eigen::MatrixXd covariance_times_jacobian_transpose(const Eigen::Ref<const Eigen::MatrixXd>& p, std::span<const Match> matches,
                                                     const Eigen::Matrix<double, Eigen::Dynamic, cb::pose_size>& hc) {
   Eigen::MatrixXd pht(p.rows(), hc.rows());
   pht.noalias() = p.leftCols<cb::pose_size>() * hc.transpose();
@@ -207,7 +207,7 @@ bool ekf_mean_update(const FilterState& state, std::span<const Match> matches, d
 
 bool ekf_update(FilterState& state, std::span<const Match> matches, double pixel_variance) {
   if (matches.empty()) return true;
-  Eigen::MatrixXd& p = state.covariance();
+  auto p = state.covariance();
   const auto hc = stacked_camera_jacobians(matches);
   const Eigen::MatrixXd pht = covariance_times_jacobian_transpose(p, matches, hc);
   const Eigen::LLT<Eigen::MatrixXd> llt(innovation_covariance(matches, pht, hc, pixel_variance));
@@ -230,7 +230,7 @@ bool ekf_update(FilterState& state, std::span<const Match> matches, double pixel
 void normalise_orientation(FilterState& state) {
   const Quaternion q = state.orientation();
   const Eigen::Matrix4d j = normalisation_jacobian(q);
-  Eigen::MatrixXd& p = state.covariance();
+  auto p = state.covariance();
   Eigen::MatrixXd rows = j * p.middleRows<4>(cb::orientation);
   const Eigen::Matrix4d block = rows.middleCols<4>(cb::orientation) * j.transpose();
   rows.middleCols<4>(cb::orientation) = 0.5 * (block + block.transpose());

@@ -54,7 +54,7 @@ CameraPrediction predict_camera(const CameraVector& camera, double dt, const Pro
 void propagate(FilterState& state, double dt, const ProcessNoise& noise) {
   const CameraPrediction prediction = predict_camera(state.camera(), dt, noise);
   state.mean().head<cb::size>() = prediction.camera;
-  Eigen::MatrixXd& p = state.covariance();
+  auto p = state.covariance();
   const auto& f = prediction.jacobian;
   const Eigen::Matrix<double, cb::size, cb::size> camera_block_covariance =
       f * p.topLeftCorner<cb::size, cb::size>() * f.transpose() + prediction.noise;

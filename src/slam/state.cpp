@@ -1,5 +1,5 @@
-// The state container: feature insertion, removal and re-parametrisation as block copies of the mean and
-// covariance, and the covariance checks and repair.
+// The state container: feature insertion, removal and re-parametrisation as moves of the mean's and the
+// covariance's entries within their storage, and the covariance checks and repair.
 #include "kazeslam/slam/state.hpp"
 
 #include <algorithm>
@@ -14,7 +14,7 @@
 namespace kazeslam::slam {
 
 FilterState::FilterState()
-    : mean_(CameraVector::Zero()), covariance_(Eigen::MatrixXd::Zero(camera_block::size, camera_block::size)) {
+    : mean_(CameraVector::Zero()), covariance_storage_(Eigen::MatrixXd::Zero(camera_block::size, camera_block::size)) {
   mean_[camera_block::orientation] = 1.0;
 }
 
@@ -40,26 +40,27 @@ std::vector<FeatureId> FilterState::add_features(FeatureKind kind, std::size_t c
   const Eigen::Index size = parameter_count(kind);
   const Eigen::Index old_dimension = dimension();
   const Eigen::Index new_dimension = old_dimension + size * static_cast<Eigen::Index>(count);
+  const Eigen::Index capacity = covariance_storage_.rows();
+  if (new_dimension > capacity) reserve(std::max(new_dimension, capacity + capacity / 2));
   mean_.conservativeResize(new_dimension);
-  covariance_.conservativeResize(new_dimension, new_dimension);
+  Eigen::MatrixXd& p = covariance_storage_;
   std::vector<FeatureId> ids;
   ids.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Index n = old_dimension + size * static_cast<Eigen::Index>(i);
-    const FeatureBlocks b = blocks(i, covariance_.topLeftCorner(n, n));
+    const FeatureBlocks b = blocks(i, p.topLeftCorner(n, n));
     if (b.parameters.size() != size || b.cross.rows() != size || b.cross.cols() != n ||
         b.own_covariance.rows() != size || b.own_covariance.cols() != size) {
-      // Leave the state as it was before this call.
+      // Leave the state as it was before this call (the storage beyond it is unused).
       mean_.conservativeResize(old_dimension);
-      covariance_.conservativeResize(old_dimension, old_dimension);
       slots_.resize(slots_.size() - i);
       next_id_ -= i;
       throw std::invalid_argument("FilterState::add_feature: block sizes do not match the feature kind and state");
     }
     mean_.segment(n, size) = b.parameters;
-    covariance_.block(n, 0, size, n) = b.cross;
-    covariance_.block(0, n, n, size) = b.cross.transpose();
-    covariance_.block(n, n, size, size) = b.own_covariance;
+    p.block(n, 0, size, n) = b.cross;
+    p.block(0, n, n, size) = b.cross.transpose();
+    p.block(n, n, size, size) = b.own_covariance;
 
     FeatureSlot slot;
     slot.id = next_id_++;
@@ -73,15 +74,42 @@ std::vector<FeatureId> FilterState::add_features(FeatureKind kind, std::size_t c
   return ids;
 }
 
+void FilterState::reserve(Eigen::Index dimension) {
+  if (dimension <= covariance_storage_.rows()) return;
+  Eigen::MatrixXd larger(dimension, dimension);
+  larger.topLeftCorner(this->dimension(), this->dimension()) = covariance();
+  covariance_storage_ = std::move(larger);
+}
+
+void FilterState::keep_only(std::span<const KeptRun> kept) {
+  // Every entry moves towards the start of its column and every column towards the first, so a forward
+  // pass reads each entry before anything overwrites it. Entries that stay where they are (rows and
+  // columns before the first removed index) are not touched.
+  const auto move_forward = [](const double* first, Eigen::Index length, double* destination) {
+    if (destination != first) std::copy(first, first + length, destination);
+  };
+  Eigen::Index column = 0;
+  for (const KeptRun& columns : kept) {
+    for (Eigen::Index c = columns.from; c < columns.from + columns.length; ++c, ++column) {
+      const double* source = &covariance_storage_(0, c);
+      double* destination = &covariance_storage_(0, column);
+      for (Eigen::Index row = 0; const KeptRun& rows : kept) {
+        move_forward(source + rows.from, rows.length, destination + row);
+        row += rows.length;
+      }
+    }
+  }
+  for (Eigen::Index index = 0; const KeptRun& run : kept) {
+    move_forward(mean_.data() + run.from, run.length, mean_.data() + index);
+    index += run.length;
+  }
+  mean_.conservativeResize(column);
+}
+
 void FilterState::remove_features(std::span<const FeatureId> ids) {
   std::vector<FeatureId> doomed(ids.begin(), ids.end());
   std::sort(doomed.begin(), doomed.end());
-  // The kept parameters as runs of consecutive old indices (the camera block, then the features between
-  // deleted ones), so that the covariance is copied block by block rather than entry by entry.
-  struct Run {
-    Eigen::Index from, length;
-  };
-  std::vector<Run> kept{{0, camera_block::size}};
+  std::vector<KeptRun> kept{{0, camera_block::size}};
   std::vector<FeatureSlot> kept_slots;
   kept_slots.reserve(slots_.size());
   Eigen::Index kept_size = camera_block::size;
@@ -97,25 +125,12 @@ void FilterState::remove_features(std::span<const FeatureId> ids) {
     kept_slots.push_back(slot);
   }
   if (kept_slots.size() == slots_.size()) return;
-  Eigen::VectorXd mean(kept_size);
-  Eigen::MatrixXd covariance(kept_size, kept_size);
-  for (Eigen::Index column = 0; const Run& columns : kept) {
-    mean.segment(column, columns.length) = mean_.segment(columns.from, columns.length);
-    for (Eigen::Index row = 0; const Run& rows : kept) {
-      covariance.block(row, column, rows.length, columns.length) =
-          covariance_.block(rows.from, columns.from, rows.length, columns.length);
-      row += rows.length;
-    }
-    column += columns.length;
-  }
-  mean_ = std::move(mean);
-  covariance_ = std::move(covariance);
+  keep_only(kept);
   slots_ = std::move(kept_slots);
 }
 
 void FilterState::remove_all_features() {
   mean_.conservativeResize(camera_block::size);
-  covariance_.conservativeResize(camera_block::size, camera_block::size);
   slots_.clear();
 }
 
@@ -128,42 +143,38 @@ void FilterState::reparametrise_feature(FeatureId id, FeatureKind kind, const Ei
   if (parameters.size() != new_size || jacobian.rows() != new_size || jacobian.cols() != old_size) {
     throw std::invalid_argument("FilterState::reparametrise_feature: sizes do not match the kinds");
   }
+  if (new_size > old_size) {
+    throw std::invalid_argument("FilterState::reparametrise_feature: the new kind has more parameters than the old");
+  }
   const Eigen::Index n = dimension();
   const Eigen::Index before = slot->offset;
   const Eigen::Index after = n - before - old_size;
-  const Eigen::Index new_n = n - old_size + new_size;
   const Eigen::Index old_after_start = before + old_size;
   const Eigen::Index new_after_start = before + new_size;
 
-  Eigen::VectorXd mean(new_n);
-  mean.head(before) = mean_.head(before);
-  mean.segment(before, new_size) = parameters;
-  mean.tail(after) = mean_.tail(after);
-
-  const auto& p = covariance_;
-  Eigen::MatrixXd covariance(new_n, new_n);
-  covariance.topLeftCorner(before, before) = p.topLeftCorner(before, before);
-  covariance.block(0, new_after_start, before, after) = p.block(0, old_after_start, before, after);
-  covariance.block(new_after_start, 0, after, before) = p.block(old_after_start, 0, after, before);
-  covariance.bottomRightCorner(after, after) = p.bottomRightCorner(after, after);
+  // The feature's new rows from the old covariance, before its rows move.
+  const auto p = covariance();
   const Eigen::MatrixXd rows_before = jacobian * p.block(before, 0, old_size, before);
   const Eigen::MatrixXd rows_after = jacobian * p.block(before, old_after_start, old_size, after);
-  covariance.block(before, 0, new_size, before) = rows_before;
-  covariance.block(0, before, before, new_size) = rows_before.transpose();
-  covariance.block(before, new_after_start, new_size, after) = rows_after;
-  covariance.block(new_after_start, before, after, new_size) = rows_after.transpose();
   const Eigen::MatrixXd own = jacobian * p.block(before, before, old_size, old_size) * jacobian.transpose();
-  covariance.block(before, before, new_size, new_size) = 0.5 * (own + own.transpose());
 
-  mean_ = std::move(mean);
-  covariance_ = std::move(covariance);
+  const KeptRun kept[] = {{0, new_after_start}, {old_after_start, after}};
+  keep_only(kept);
+  mean_.segment(before, new_size) = parameters;
+  auto q = covariance();
+  q.block(before, 0, new_size, before) = rows_before;
+  q.block(0, before, before, new_size) = rows_before.transpose();
+  q.block(before, new_after_start, new_size, after) = rows_after;
+  q.block(new_after_start, before, after, new_size) = rows_after.transpose();
+  q.block(before, before, new_size, new_size) = 0.5 * (own + own.transpose());
+
   slot->kind = kind;
   for (FeatureSlot& later : slots_) {
     if (later.offset > before) later.offset += new_size - old_size;
   }
 }
 
-void mirror_lower_triangle(Eigen::MatrixXd& matrix) {
+void mirror_lower_triangle(Eigen::Ref<Eigen::MatrixXd> matrix) {
   assert(matrix.rows() == matrix.cols());
   constexpr std::size_t kTile = 32;
   const auto n = static_cast<std::size_t>(matrix.rows());
@@ -184,7 +195,7 @@ bool all_finite(const Block& block) {
 
 }  // namespace
 
-CovarianceHealth check_covariance(const Eigen::MatrixXd& covariance, bool full) {
+CovarianceHealth check_covariance(const Eigen::Ref<const Eigen::MatrixXd>& covariance, bool full) {
   CovarianceHealth health;
   // Every writer of P keeps it symmetric (the updates mirror their lower triangle), so the cheap check,
   // run every frame, reads the lower half; the full one reads the whole matrix.
@@ -210,7 +221,7 @@ CovarianceHealth check_covariance(const Eigen::MatrixXd& covariance, bool full) 
   return health;
 }
 
-bool repair_covariance(Eigen::MatrixXd& covariance) {
+bool repair_covariance(Eigen::Ref<Eigen::MatrixXd> covariance) {
   if (!covariance.allFinite()) return false;
   const Eigen::MatrixXd symmetric = 0.5 * (covariance + covariance.transpose());
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(symmetric);

@@ -338,7 +338,7 @@ void Tracker::update(std::span<const Match> matches, std::span<const std::size_t
 }
 
 void Tracker::keep_covariance_healthy(FrameStats& stats) {
-  Eigen::MatrixXd& p = state_.covariance();
+  auto p = state_.covariance();
   const bool full = cycle_ % static_cast<std::uint64_t>(options_.covariance_check_interval) == 0;
   const CovarianceHealth health = check_covariance(p, full);
   if (health.ok() && state_.mean().allFinite()) return;
@@ -354,7 +354,7 @@ void Tracker::keep_covariance_healthy(FrameStats& stats) {
 }
 
 void Tracker::reset_motion() {
-  Eigen::MatrixXd& p = state_.covariance();
+  auto p = state_.covariance();
   const Eigen::Index motion = cb::velocity;
   const Eigen::Index motion_size = cb::size - cb::velocity;  // v and w
   state_.mean().segment(motion, motion_size).setZero();

@@ -107,6 +107,64 @@ TEST(FeatureIndex, IdsSurviveDeletionAndConversion) {
   EXPECT_EQ(*add_inverse_depth_feature(state, {320, 240}, camera, {}, 1.0, 0), 8u);
 }
 
+// The state edits its covariance in place, within storage that grows as features are added. Against the
+// textbook operations on a dense copy: deletion is P(kept, kept) and conversion J P J^T with J the identity
+// except for the feature's block, through growth, deletions at the front, middle and end, and conversions.
+TEST(FeatureIndex, InPlaceEditsEqualTheDenseOperations) {
+  const PinholeCamera camera(test::freiburg1_calibration());
+  FilterState state = state_with_features(12, camera);
+  state.covariance() = random_spd(state.dimension(), 0.01, 9);
+  Eigen::MatrixXd dense = state.covariance();
+  Eigen::VectorXd dense_mean = state.mean();
+
+  const auto remove = [&](std::vector<FeatureId> ids) {
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index i = 0; i < cb::size; ++i) kept.push_back(i);
+    for (const FeatureSlot& slot : state.features()) {
+      if (std::find(ids.begin(), ids.end(), slot.id) != ids.end()) continue;
+      for (Eigen::Index i = 0; i < slot.size(); ++i) kept.push_back(slot.offset + i);
+    }
+    state.remove_features(ids);
+    dense = Eigen::MatrixXd(dense(kept, kept));
+    dense_mean = Eigen::VectorXd(dense_mean(kept));
+    ASSERT_TRUE(state.covariance() == dense);
+    ASSERT_TRUE(state.mean() == dense_mean);
+  };
+  const auto convert = [&](FeatureId id) {
+    const FeatureSlot slot = *state.find(id);
+    Eigen::Matrix<double, 3, 6> feature_jacobian;
+    inverse_depth_point(state.mean().segment<6>(slot.offset), &feature_jacobian);
+    Eigen::MatrixXd j = Eigen::MatrixXd::Zero(state.dimension() - 3, state.dimension());
+    j.topLeftCorner(slot.offset, slot.offset).setIdentity();
+    j.block<3, 6>(slot.offset, slot.offset) = feature_jacobian;
+    const Eigen::Index after = state.dimension() - slot.offset - 6;
+    j.bottomRightCorner(after, after).setIdentity();
+    convert_to_xyz(state, id);
+    dense = j * dense * j.transpose();
+    ASSERT_LT((state.covariance() - dense).cwiseAbs().maxCoeff(), 1e-15);
+    ASSERT_TRUE(state.covariance() == state.covariance().transpose());
+    dense = state.covariance();
+    dense_mean = state.mean();
+  };
+
+  remove({1});          // the first feature: every other entry moves
+  remove({4, 7, 12});   // the middle and the last
+  convert(5);
+  convert(2);           // a feature before an already converted one
+  remove({5});          // a converted one
+  // Growth past the storage keeps every entry.
+  const std::optional<FeatureId> added = add_inverse_depth_feature(state, {320, 240}, camera, {0.5, 0.2}, 1.0, 0);
+  ASSERT_TRUE(added);
+  for (int i = 0; i < 20; ++i) add_inverse_depth_feature(state, {100.0 + 20 * i, 200}, camera, {0.5, 0.2}, 1.0, 0);
+  EXPECT_TRUE(state.covariance().topLeftCorner(dense.rows(), dense.cols()) == dense);
+  dense = state.covariance();
+  dense_mean = state.mean();
+  remove({*added, 3});  // in storage grown beyond the state
+  EXPECT_THROW(state.reparametrise_feature(2, FeatureKind::InverseDepth, Eigen::VectorXd::Zero(6),
+                                           Eigen::MatrixXd::Zero(6, 3)),
+               std::invalid_argument);
+}
+
 TEST(Conversion, KeepsThePointTheProjectionAndItsUncertainty) {
   const PinholeCamera camera(test::freiburg1_calibration());
   FilterState state = state_with_features(3, camera);

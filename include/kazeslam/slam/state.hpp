@@ -1,6 +1,8 @@
 // The filter state: one Eigen mean and covariance holding the 13-d camera (r, q, v, w) followed by the
 // features, each in inverse depth (x y z theta phi rho) or as a Euclidean point (x y z), and the index that
-// maps stable feature ids to their offsets while features are added, removed and re-parametrised.
+// maps stable feature ids to their offsets while features are added, removed and re-parametrised. The
+// covariance lives in storage with room for more features, so that these changes move only the entries
+// whose row or column changes instead of copying the whole matrix (megabytes with a hundred features).
 #pragma once
 
 #include <cstdint>
@@ -62,8 +64,9 @@ class FilterState {
   Eigen::Index dimension() const { return mean_.size(); }
   const Eigen::VectorXd& mean() const { return mean_; }
   Eigen::VectorXd& mean() { return mean_; }
-  const Eigen::MatrixXd& covariance() const { return covariance_; }
-  Eigen::MatrixXd& covariance() { return covariance_; }
+  // dimension() x dimension(), column-major with the storage's leading dimension (outerStride()).
+  Eigen::Block<const Eigen::MatrixXd> covariance() const { return covariance_storage_.topLeftCorner(dimension(), dimension()); }
+  Eigen::Block<Eigen::MatrixXd> covariance() { return covariance_storage_.topLeftCorner(dimension(), dimension()); }
 
   Eigen::Vector3d position() const { return mean_.segment<3>(camera_block::position); }
   Quaternion orientation() const { return mean_.segment<4>(camera_block::orientation); }
@@ -90,8 +93,8 @@ class FilterState {
     Eigen::MatrixXd cross;
     Eigen::MatrixXd own_covariance;
   };
-  // Appends `count` features of `kind` with one growth of the mean and covariance instead of one per
-  // feature (each growth copies the whole covariance): blocks(i, covariance) gives the i-th feature's
+  // Appends `count` features of `kind` with at most one growth of the covariance's storage (which copies
+  // the whole covariance) instead of one per feature: blocks(i, covariance) gives the i-th feature's
   // blocks as add_feature takes them, from the covariance of the state as it is when that feature is
   // appended (the features appended before it included), so the result is that of `count` add_feature
   // calls. Returns the ids.
@@ -104,19 +107,28 @@ class FilterState {
   void remove_all_features();
 
   // Replaces a feature's parameters by `parameters` of `kind` whose Jacobian with respect to the old
-  // parameters is `jacobian` (new size x old size): P <- J P J^T with J the identity elsewhere. Keeps id and counts.
+  // parameters is `jacobian` (new size x old size): P <- J P J^T with J the identity elsewhere. Keeps id and
+  // counts. The new kind may not have more parameters than the old (inverse depth -> XYZ is the conversion
+  // map management makes); std::invalid_argument otherwise.
   void reparametrise_feature(FeatureId id, FeatureKind kind, const Eigen::VectorXd& parameters,
                              const Eigen::MatrixXd& jacobian);
 
  private:
+  struct KeptRun {  // state indices [from, from + length) that stay, in order
+    Eigen::Index from, length;
+  };
+  // Moves the kept runs' entries to the front of the mean and of the covariance's rows and columns.
+  void keep_only(std::span<const KeptRun> kept);
+  void reserve(Eigen::Index dimension);
+
   Eigen::VectorXd mean_;
-  Eigen::MatrixXd covariance_;
+  Eigen::MatrixXd covariance_storage_;  // at least dimension() x dimension(); the rest is unused
   std::vector<FeatureSlot> slots_;
   FeatureId next_id_ = 1;
 };
 
 // Copies the lower triangle onto the upper one, so that the matrix is exactly symmetric.
-void mirror_lower_triangle(Eigen::MatrixXd& matrix);
+void mirror_lower_triangle(Eigen::Ref<Eigen::MatrixXd> matrix);
 
 struct CovarianceHealth {
   bool finite = true;
@@ -128,11 +140,11 @@ struct CovarianceHealth {
 // The cheap check (O(n^2): finite entries on and below the diagonal, non-negative diagonal) and, with
 // `full`, finite entries above it, exact symmetry and a PSD test (O(n^3)/3: Cholesky of
 // P + 1e-9 max(diag P) I, i.e. no eigenvalue below -1e-9 max(diag P)).
-CovarianceHealth check_covariance(const Eigen::MatrixXd& covariance, bool full);
+CovarianceHealth check_covariance(const Eigen::Ref<const Eigen::MatrixXd>& covariance, bool full);
 
 // The minimal repair of a symmetric matrix that is not PSD: symmetrise, then set its negative eigenvalues
 // to zero, which gives the nearest PSD matrix in the Frobenius norm (Higham 1988). Non-finite entries
 // cannot be repaired: returns false and leaves the matrix unchanged then.
-bool repair_covariance(Eigen::MatrixXd& covariance);
+bool repair_covariance(Eigen::Ref<Eigen::MatrixXd> covariance);
 
 }  // namespace kazeslam::slam
