@@ -4,7 +4,9 @@
 // reports its per-stage times (median-free means over the iterations) as counters, in milliseconds; for
 // opencl they are the device's kernel times from profiling events. OpenCV's OpenCL path uses a CPU
 // device such as PoCL's only when OPENCV_OPENCL_DEVICE=:CPU: is set before the program starts; otherwise
-// its cv::UMat runs on the CPU path, which the label says.
+// its cv::UMat runs on the CPU path, which the label says. Built as bench_detect_synthetic
+// (KAZESLAM_BENCH_SYNTHETIC_IMAGE), it always times the synthetic image and needs no opencv_imgcodecs,
+// whose libraries are too many to carry to a GPU machine (tools/device/).
 //   bench_detect --benchmark_out=bench.json --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 
@@ -18,7 +20,9 @@
 #include <opencv2/core/ocl.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
+#ifndef KAZESLAM_BENCH_SYNTHETIC_IMAGE
 #include <opencv2/imgcodecs.hpp>
+#endif
 #include <opencv2/imgproc.hpp>
 
 #include "kazeslam/scalespace/detector.hpp"
@@ -35,9 +39,9 @@ struct Size {
 };
 constexpr Size kSizes[] = {{320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
 
-// What the benchmarks detect in: graf1.png from opencv-doc, or, when it cannot be read, noise blurred at
-// several scales (keypoints at every size of the benchmark). The run's context names which (main()),
-// since the two give other times.
+// What the benchmarks detect in: graf1.png from opencv-doc, or, when it cannot be read (or in
+// bench_detect_synthetic), noise blurred at several scales (keypoints at every size of the benchmark).
+// The run's context names which (main()), since the two give other times.
 struct SourceImage {
   cv::Mat grey;
   std::string name;  // the file, or what stands in for it
@@ -45,10 +49,13 @@ struct SourceImage {
 
 const SourceImage& source_image() {
   static const SourceImage source = [] {
+    cv::Mat grey;
+#ifndef KAZESLAM_BENCH_SYNTHETIC_IMAGE
     const std::string path = std::string(KAZESLAM_OPENCV_SAMPLES_DIR) + "/graf1.png";
-    cv::Mat grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    grey = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (!grey.empty()) return SourceImage{grey, path};
     std::cerr << "bench_detect: " << path << " cannot be read: timing noise blurred at three scales instead\n";
+#endif
     // Noise blurred at three scales and summed, contrast stretched: structure at every octave.
     cv::Mat1f sum(480, 640, 0.0f);
     cv::RNG random(1);
@@ -61,7 +68,7 @@ const SourceImage& source_image() {
     }
     cv::normalize(sum, sum, 0.0, 255.0, cv::NORM_MINMAX);
     sum.convertTo(grey, CV_8U);
-    return SourceImage{grey, "synthetic (noise blurred at three scales; graf1.png not found)"};
+    return SourceImage{grey, "synthetic (noise blurred at three scales, 640x480, seed 1)"};
   }();
   return source;
 }

@@ -5,7 +5,8 @@
     python3 tools/bench_report.py build/bench.json
 
 Prints, per image size, the median wall time of every detector and its ratio to the faster CPU thread
-setting of OpenCV's AKAZE measured in the same run, then the per-stage times of the kazeslam backends.
+setting of OpenCV's AKAZE measured in the same run, then the per-stage times of the kazeslam backends
+and whether they found the same number of keypoints.
 A detector is its benchmark name without the image size ("opencl/schedule:bands" and "opencl" are two);
 runs that reported an error (an OpenCL run without a platform, say) are listed with their message.
 Anything else that is not a Google Benchmark result is refused, naming the file and the entry.
@@ -19,6 +20,7 @@ from collections import defaultdict
 STAGES = ["contrast", "smoothing", "conductivity", "diffusion", "hessian", "candidates", "selection"]
 MS_PER_UNIT = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 OPENCV_CPU_BASELINE = "opencv_akaze"  # with its thread count; not opencv_akaze_opencl, a UMat on some device
+KAZESLAM_BACKENDS = {"reference", "cpu", "opencl"}  # the first word of their detector names
 
 
 class ReportError(Exception):
@@ -132,7 +134,24 @@ def print_size(size, detectors):
         for detector, row in staged:
             cells = [f"{row[s + '_ms']:.2f}" if s + "_ms" in row else "-" for s in STAGES]
             print(f"| {detector} | " + " | ".join(cells) + " |")
+    print_keypoint_agreement(measured)
     print()
+
+
+def print_keypoint_agreement(measured):
+    """Whether this library's backends found the same keypoints: a device that computes differently shows
+    here first (the tests compare the keypoints themselves)."""
+    counts = {d: int(row["keypoints"]) for d, row in measured.items()
+              if d.split(" ")[0] in KAZESLAM_BACKENDS and "keypoints" in row}
+    if len(counts) < 2:
+        return
+    if len(set(counts.values())) == 1:
+        print(f"\nKeypoints: the same {next(iter(counts.values()))} from every kazeslam backend.")
+        return
+    largest = max(counts.values())
+    spread = (largest - min(counts.values())) / largest if largest else 0.0
+    listed = ", ".join(f"{d} {n}" for d, n in sorted(counts.items()))
+    print(f"\nKeypoints differ between kazeslam backends: {listed} (largest difference {spread:.1%}).")
 
 
 def main():
