@@ -18,7 +18,6 @@
 #include "kazeslam/io/sequence.hpp"
 #include "kazeslam/pipeline/pipeline.hpp"
 #include "kazeslam/scalespace/detector.hpp"
-#include "kazeslam/slam/camera.hpp"
 #include "kazeslam/slam/detector.hpp"
 #include "kazeslam/slam/tracker.hpp"
 #include "kazeslam/viz/frame_selection.hpp"
@@ -141,11 +140,13 @@ void check_calibration_fits(io::Sequence& sequence, const std::string& path) {
                            " images (--calib or --preset give another)");
 }
 
-// The camera model's own checks (finite intrinsics, a distortion that inverts inside the image), with the
-// calibration's origin in the message.
-void check_camera(const io::Sequence& sequence) {
+// The tracker of the sequence's camera. The camera model's own checks (finite intrinsics, a distortion
+// that inverts inside the image) get the calibration's origin in their message; the options are checked
+// first, so that their errors are not taken for the calibration's.
+std::unique_ptr<slam::Tracker> make_tracker(const io::Sequence& sequence, const slam::TrackerOptions& options) {
+  options.validate();
   try {
-    const slam::PinholeCamera camera(*sequence.calibration());
+    return std::make_unique<slam::Tracker>(*sequence.calibration(), options);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("calibration (" + sequence.calibration_source() + "): " + e.what());
   }
@@ -225,8 +226,6 @@ void run_sequence(const RunArgs& args) {
   }
   const io::Calibration& calibration = *sequence->calibration();
   check_calibration_fits(*sequence, args.sequence);
-  check_camera(*sequence);
-  if (args.realtime) warn_of_long_waits(*sequence, pipeline_options);
 
   slam::TrackerOptions options;
   // One tick is one frame of the camera's nominal rate, as in the reference (its noise values are per frame).
@@ -236,7 +235,8 @@ void run_sequence(const RunArgs& args) {
   options.map.max_feature_age = args.max_feature_age;
   options.ransac.seed = args.seed;
   options.ransac.inlier_threshold_px = args.ransac_threshold_px;
-  slam::Tracker tracker(calibration, options);
+  const std::unique_ptr<slam::Tracker> tracker = make_tracker(*sequence, options);
+  if (args.realtime) warn_of_long_waits(*sequence, pipeline_options);
 
   const viz::FrameSelection overlay_frames =
       args.viz_frames.empty() ? viz::FrameSelection() : viz::FrameSelection::parse(args.viz_frames);
@@ -262,7 +262,7 @@ void run_sequence(const RunArgs& args) {
   }
   const InterruptScope interrupt_scope;
   const pipeline::PipelineSummary summary = pipeline::run_tracking(
-      *sequence, *detector, tracker, pipeline_options,
+      *sequence, *detector, *tracker, pipeline_options,
       [&](const pipeline::TrackedFrame& frame) {
         frames.push_back({frame.index, frame.result.stats, frame.detected, frame.detections.size(), frame.times});
         trajectory.push_back({frame.timestamp, frame.result.position, frame.result.orientation});
