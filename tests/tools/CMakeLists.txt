@@ -30,11 +30,13 @@ add_test(NAME tools.bench_report.refuses_a_missing_file COMMAND ${Python3_EXECUT
 set_tests_properties(tools.bench_report.refuses_a_missing_file PROPERTIES PASS_REGULAR_EXPRESSION
   "absent.json: cannot read: No such file or directory")
 
-# The GPU kit of tools/device/ on this machine's OpenCL device: packed from this build tree, every library
-# but glibc's and GCC's from the kit (make_kit.sh checks it), and the check's report with the same keypoints from
-# the opencl and cpu backends at 640x480 (1138 on the synthetic image).
-add_test(NAME tools.device_kit_runs_here
-  COMMAND bash -c "'${PROJECT_SOURCE_DIR}/tools/device/make_kit.sh' --build '${PROJECT_BINARY_DIR}' && '${PROJECT_SOURCE_DIR}/tools/device/opencl_gpu_check.sh' --kit '${PROJECT_BINARY_DIR}/device_kit' --out '${CMAKE_CURRENT_BINARY_DIR}/device_check' --min-time 0.01")
-set_tests_properties(tools.device_kit_runs_here PROPERTIES
-  PASS_REGULAR_EXPRESSION "### 640x480[^#]*Keypoints: the same 1138 from every kazeslam backend"
-  SKIP_REGULAR_EXPRESSION "no OpenCL platform")
+if(KAZESLAM_BUILD_BENCH)  # the kit packs a benchmark binary
+  # The GPU kit of tools/device/ on this machine's OpenCL device: packed from this build tree, every
+  # library but glibc's and GCC's from the kit (make_kit.sh checks it), and the check's report with the
+  # same keypoints from the opencl and cpu backends at 640x480 (1138 on the synthetic image).
+  add_test(NAME tools.device_kit_runs_here
+    COMMAND bash -c "'${PROJECT_SOURCE_DIR}/tools/device/make_kit.sh' --build '${PROJECT_BINARY_DIR}' && '${PROJECT_SOURCE_DIR}/tools/device/opencl_gpu_check.sh' --kit '${PROJECT_BINARY_DIR}/device_kit' --out '${CMAKE_CURRENT_BINARY_DIR}/device_check' --min-time 0.01")
+  set_tests_properties(tools.device_kit_runs_here PROPERTIES
+    PASS_REGULAR_EXPRESSION "### 640x480[^#]*Keypoints: the same 1138 from every kazeslam backend"
+    SKIP_REGULAR_EXPRESSION "no OpenCL platform")
+endif()
