@@ -6,7 +6,12 @@
 #ifndef KAZESLAM_KERNELS_BAND_SCRATCH_H
 #define KAZESLAM_KERNELS_BAND_SCRATCH_H
 
-#ifdef __OPENCL_VERSION__
+// OpenCL C compilers define the language's version, the device's or both (clang only the first).
+#if defined(__OPENCL_C_VERSION__) || defined(__OPENCL_VERSION__)
+#define BAND_SCRATCH_IN_OPENCL_C
+#endif
+
+#ifdef BAND_SCRATCH_IN_OPENCL_C
 #define BAND_SCRATCH_FUNCTION INLINE
 #else
 #define BAND_SCRATCH_FUNCTION constexpr inline
@@ -36,9 +41,10 @@ BAND_SCRATCH_FUNCTION int hessian_derivative_rows(int s) { return 2 * s + 1; }
 BAND_SCRATCH_FUNCTION int hessian_above_row(int s) { return 2 * hessian_derivative_rows(s); }
 BAND_SCRATCH_FUNCTION int hessian_scratch_rows(int s) { return hessian_above_row(s) + 2; }
 
-#ifndef __OPENCL_VERSION__
+#ifndef BAND_SCRATCH_IN_OPENCL_C
 }  // namespace kazeslam::scalespace::opencl
 #endif
 #undef BAND_SCRATCH_FUNCTION
+#undef BAND_SCRATCH_IN_OPENCL_C
 
 #endif

@@ -7,6 +7,8 @@ find_package(OpenCL REQUIRED)
 set(kazeslam_kernel_names common.cl band_scratch.h filters.cl contrast.cl diffusion.cl extrema.cl hessian.cl)
 list(TRANSFORM kazeslam_kernel_names PREPEND ${PROJECT_SOURCE_DIR}/kernels/ OUTPUT_VARIABLE kazeslam_kernel_files)
 string(JOIN "," kazeslam_kernel_list ${kazeslam_kernel_files})
+# In that order, for the test that compiles them with clang for GPU targets (tests/scalespace).
+set_property(GLOBAL PROPERTY KAZESLAM_KERNEL_FILES ${kazeslam_kernel_files})
 set(kazeslam_kernel_cpp ${CMAKE_CURRENT_BINARY_DIR}/opencl_kernel_sources.cpp)
 add_custom_command(OUTPUT ${kazeslam_kernel_cpp}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${kazeslam_kernel_cpp} -DSOURCES=${kazeslam_kernel_list}
