@@ -8,8 +8,8 @@
 #   tools/device/opencl_gpu_check.sh [--kit DIR] [--out OUT_DIR] [--min-time SECONDS]
 #
 # With the device tool: run make_kit.sh here, then run this with carry ["build/device_kit"]. Where the
-# driver installed no ICD file under /etc/OpenCL/vendors, one is made for the first libnvidia-opencl.so.1
-# found in the driver's usual folders (OCL_ICD_VENDORS); KAZESLAM_OPENCL_ICD=path names another driver.
+# driver installed no ICD file under /etc/OpenCL/vendors, one is made for the libnvidia-opencl.so.1 that
+# ldconfig or the driver's usual folders know (OCL_ICD_VENDORS); KAZESLAM_OPENCL_ICD=path names another.
 set -euo pipefail
 
 kit=build/device_kit
@@ -34,8 +34,9 @@ export OPENCV_OPENCL_RUNTIME="$kit/lib/libOpenCL.so.1"  # OpenCV loads OpenCL it
 driver=${KAZESLAM_OPENCL_ICD:-}
 [[ -z "$driver" || -f "$driver" ]] || { echo "opencl_gpu_check.sh: KAZESLAM_OPENCL_ICD=$driver: no such file" >&2; exit 1; }
 if [[ -z "$driver" ]] && ! compgen -G '/etc/OpenCL/vendors/*.icd' >/dev/null; then
+  driver=$(ldconfig -p 2>/dev/null | awk '/libnvidia-opencl\.so\.1 / {print $NF; exit}')
   for folder in /usr/local/nvidia/lib64 /usr/local/nvidia/lib /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/lib; do
-    if [[ -e "$folder/libnvidia-opencl.so.1" ]]; then driver="$folder/libnvidia-opencl.so.1"; break; fi
+    if [[ -z "$driver" && -e "$folder/libnvidia-opencl.so.1" ]]; then driver="$folder/libnvidia-opencl.so.1"; fi
   done
   [[ -n "$driver" ]] || { echo "opencl_gpu_check.sh: no ICD file in /etc/OpenCL/vendors and no libnvidia-opencl.so.1 found" >&2; exit 1; }
 fi
