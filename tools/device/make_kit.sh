@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Packs what a GPU machine without OpenCV, oneTBB, Highway or Google Benchmark needs to time the opencl
 # backend there: bench_detect_synthetic and every shared library it loads except glibc's and GCC's (such
-# a machine has its own, at least as new as Debian 12's), into a kit folder of the build tree. Carry the kit to the
-# machine and run tools/device/opencl_gpu_check.sh there (docs/performance.md, "On a GPU").
+# a machine has its own, at least as new as Debian 12's), into a kit folder of the build tree. Carry the
+# kit to the machine and run tools/device/opencl_gpu_check.sh there (docs/performance.md, "On a GPU").
 #
 #   tools/device/make_kit.sh [--build DIR]     (default: build; the kit goes to DIR/device_kit)
 set -euo pipefail
@@ -24,8 +24,8 @@ rm -rf "$kit"
 mkdir -p "$kit/lib"
 cp "$binary" "$kit/"
 
-# glibc's libraries and loader stay behind (the machine's must serve its kernel), and so do GCC's
-# run-time libraries: the machine's are at least as new, and its OpenCL driver may need their newer symbols.
+# glibc's libraries and loader stay behind (the machine's must serve its kernel), and so do GCC's run-time
+# libraries: the machine's are at least as new, and its OpenCL driver may need their newer symbols.
 system='^(linux-vdso|libc|libm|libdl|libpthread|librt|libresolv|ld-linux-x86-64|libstdc\+\+|libgcc_s)\.so'
 missing=$(ldd "$binary" | awk '/not found/ {print $1}')
 [[ -z "$missing" ]] || { echo "make_kit.sh: $binary needs libraries not found here: $missing" >&2; exit 1; }
