@@ -26,3 +26,11 @@ if(KAZESLAM_CLANG)
 else()
   message(STATUS "scalespace.kernels_compile_for_gpu_targets not registered: no clang")
 endif()
+
+# The OpenCL tests and the backends' agreement with the reference, without opencv_imgcodecs (their cases
+# on image files skip), for the GPU kit of tools/device/ to run on a GPU. Not registered with ctest: the
+# same tests run in scalespace_tests; tools.device_kit_runs_here runs this binary through the kit.
+kazeslam_test_executable(opencl_device_tests
+  SOURCES test_opencl_backend.cpp test_backend_agreement.cpp
+  LIBRARIES kazeslam::scalespace OpenCL::OpenCL opencv_imgproc hwy::hwy)
+target_compile_definitions(opencl_device_tests PRIVATE KAZESLAM_TESTS_WITHOUT_IMAGE_FILES)

@@ -32,11 +32,13 @@ set_tests_properties(tools.bench_report.refuses_a_missing_file PROPERTIES PASS_R
 
 if(KAZESLAM_BUILD_BENCH)  # the kit packs a benchmark binary
   # The GPU kit of tools/device/ on this machine's OpenCL device: packed from this build tree, every
-  # library but glibc's and GCC's from the kit (make_kit.sh checks it), and the check's report with the
-  # same keypoints from the opencl and cpu backends at 640x480 (1138 on the synthetic image).
+  # library but glibc's and GCC's from the kit (make_kit.sh checks it), the kit's OpenCL and agreement
+  # tests passed, and the check's report with the same keypoints from the opencl and cpu backends at
+  # 640x480 (1138 on the synthetic image).
   add_test(NAME tools.device_kit_runs_here
     COMMAND bash -c "'${PROJECT_SOURCE_DIR}/tools/device/make_kit.sh' --build '${PROJECT_BINARY_DIR}' && '${PROJECT_SOURCE_DIR}/tools/device/opencl_gpu_check.sh' --kit '${PROJECT_BINARY_DIR}/device_kit' --out '${CMAKE_CURRENT_BINARY_DIR}/device_check' --min-time 0.01")
   set_tests_properties(tools.device_kit_runs_here PROPERTIES
-    PASS_REGULAR_EXPRESSION "### 640x480[^#]*Keypoints: the same 1138 from every kazeslam backend"
+    PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] [0-9]+ tests.*### 640x480[^#]*Keypoints: the same 1138 from every kazeslam backend"
+    FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]"
     SKIP_REGULAR_EXPRESSION "no OpenCL platform")
 endif()

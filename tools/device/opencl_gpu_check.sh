@@ -2,8 +2,9 @@
 # On a GPU machine, from the repository root, with the kit of tools/device/make_kit.sh: finds the
 # machine's OpenCL driver, then times the opencl backend (the whole-image schedule a GPU gets, and the
 # bands forced), the cpu backend and OpenCV's OpenCL AKAZE at every size, and writes to OUT_DIR (default:
-# $OUT, else build/device_check) the machine, the benchmark's JSON and console output, and the tables
-# of tools/bench_report.py (keypoint counts per backend included, a check that the GPU computed the same).
+# $OUT, else build/device_check) the machine, the results of the OpenCL and agreement tests run there
+# first, the benchmark's JSON and console output, and the tables of tools/bench_report.py (keypoint
+# counts per backend included). Exits non-zero when a test failed, after the benchmarks.
 #
 #   tools/device/opencl_gpu_check.sh [--kit DIR] [--out OUT_DIR] [--min-time SECONDS]
 #
@@ -21,7 +22,7 @@ while [[ $# -gt 0 ]]; do
       [[ $# -ge 2 ]] || { echo "opencl_gpu_check.sh: $1 needs a value" >&2; exit 2; }
       case "$1" in --kit) kit=$2 ;; --out) out=$2 ;; --min-time) min_time=$2 ;; esac
       shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "opencl_gpu_check.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -52,9 +53,19 @@ fi
   nproc
 } | tee "$out/machine.txt"
 
+# First the OpenCL tests and the backends' agreement with the reference on this machine's default device
+# (a GPU where there is one): timings of a device that computes something else would mean nothing.
+tests_status=0
+"$kit/opencl_device_tests" --gtest_brief=1 --gtest_output="json:$out/tests.json" 2>&1 | tee "$out/tests.txt" ||
+  tests_status=$?
+
 # One run, so that the ratios come from one machine state: the GPU paths, and the cpu backend with two
 # threads (as on the 2-core machine of the other figures).
 "$bench" --benchmark_filter='^(opencl|opencl/schedule:(bands|images)|opencv_akaze_opencl|cpu/threads:2)/' \
   --benchmark_min_time="$min_time" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
   --benchmark_out="$out/bench.json" --benchmark_out_format=json 2>&1 | tee "$out/bench.txt"
 python3 "$(dirname "$0")/../bench_report.py" "$out/bench.json" | tee "$out/report.md"
+if [[ $tests_status -ne 0 ]]; then
+  echo "opencl_gpu_check.sh: opencl_device_tests failed (status $tests_status): see $out/tests.txt" >&2
+  exit 1
+fi
