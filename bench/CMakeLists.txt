@@ -3,7 +3,7 @@ target_compile_definitions(bench_detect PRIVATE KAZESLAM_OPENCV_SAMPLES_DIR="${K
 target_link_libraries(bench_detect PRIVATE kazeslam::scalespace benchmark::benchmark opencv_features2d
                       opencv_imgcodecs opencv_imgproc kazeslam_test_warnings)
 
-# The same benchmarks on the synthetic image only, without opencv_imgcodecs: its dependencies (29 MB of
+# The same benchmarks on the synthetic image only, without opencv_imgcodecs: its dependencies (24 MB of
 # libraries against imgcodecs' 187 MB) fit the kit tools/device/make_kit.sh packs for a GPU machine.
 add_executable(bench_detect_synthetic bench_detect.cpp)
 target_compile_definitions(bench_detect_synthetic PRIVATE KAZESLAM_BENCH_SYNTHETIC_IMAGE)
