@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "kazeslam/slam/allocator.hpp"
 #include "kazeslam/slam/measurement.hpp"
 #include "kazeslam/slam/patches.hpp"
 #include "kazeslam/slam/propagation.hpp"
@@ -102,4 +103,11 @@ BENCHMARK(BM_PredictRansacUpdate)->Apply(feature_counts);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  kazeslam::slam::keep_freed_memory_in_process();  // as the kazeslam program runs the filter
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

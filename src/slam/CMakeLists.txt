@@ -1,6 +1,7 @@
 # Module slam: EKF MonoSLAM with inverse-depth features, active search by patches and 1-point RANSAC.
 kazeslam_add_module(slam
   SOURCES
+    allocator.cpp
     quaternion.cpp
     camera.cpp
     state.cpp

@@ -8,6 +8,7 @@ endif()
 
 kazeslam_add_test_binary(perf_tests
   SOURCES
+    allocator_policy.cpp
     test_detect_ratios.cpp
     test_filter_ratio.cpp
     test_pipeline_ratio.cpp
