@@ -209,12 +209,12 @@ bool ekf_update(FilterState& state, std::span<const Match> matches, double pixel
   if (matches.empty()) return true;
   auto p = state.covariance();
   const auto hc = stacked_camera_jacobians(matches);
-  const Eigen::MatrixXd pht = covariance_times_jacobian_transpose(p, matches, hc);
-  const Eigen::LLT<Eigen::MatrixXd> llt(innovation_covariance(matches, pht, hc, pixel_variance));
+  // P H^T, then W in its place once S is made from it.
+  Eigen::MatrixXd w = covariance_times_jacobian_transpose(p, matches, hc);
+  const Eigen::LLT<Eigen::MatrixXd> llt(innovation_covariance(matches, w, hc, pixel_variance));
   if (llt.info() != Eigen::Success) return false;
   // With S = L L^T and W = P H^T L^-T: K nu = W (L^-1 nu) and K S K^T = W W^T, a symmetric rank-2m update
   // (the run-time dispatched kernel: it is most of the frame's arithmetic).
-  Eigen::MatrixXd w = pht;
   llt.matrixU().solveInPlace<Eigen::OnTheRight>(w);
   Eigen::VectorXd whitened = stacked_innovation(matches);
   llt.matrixL().solveInPlace(whitened);
