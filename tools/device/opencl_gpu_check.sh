@@ -10,7 +10,8 @@
 #
 # With the device tool: run make_kit.sh here, then run this with carry ["build/device_kit"]. Where the
 # driver installed no ICD file under /etc/OpenCL/vendors, one is made for the libnvidia-opencl.so.1 that
-# ldconfig or the driver's usual folders know (OCL_ICD_VENDORS); KAZESLAM_OPENCL_ICD=path names another.
+# ldconfig knows or that lies in KAZESLAM_OPENCL_DRIVER_DIRS (default: the folders container runtimes
+# mount NVIDIA's driver in) (OCL_ICD_VENDORS); KAZESLAM_OPENCL_ICD=path names another driver.
 set -euo pipefail
 
 kit=build/device_kit
@@ -22,7 +23,7 @@ while [[ $# -gt 0 ]]; do
       [[ $# -ge 2 ]] || { echo "opencl_gpu_check.sh: $1 needs a value" >&2; exit 2; }
       case "$1" in --kit) kit=$2 ;; --out) out=$2 ;; --min-time) min_time=$2 ;; esac
       shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "opencl_gpu_check.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -32,23 +33,27 @@ mkdir -p "$out"
 export LD_LIBRARY_PATH="$kit/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export OPENCV_OPENCL_RUNTIME="$kit/lib/libOpenCL.so.1"  # OpenCV loads OpenCL itself, by this name
 
+# The ICD loader's own folder (ocl-icd and Khronos' loader read it unless OCL_ICD_VENDORS says otherwise).
+vendors=/etc/OpenCL/vendors
 driver=${KAZESLAM_OPENCL_ICD:-}
 [[ -z "$driver" || -f "$driver" ]] || { echo "opencl_gpu_check.sh: KAZESLAM_OPENCL_ICD=$driver: no such file" >&2; exit 1; }
-if [[ -z "$driver" ]] && ! compgen -G '/etc/OpenCL/vendors/*.icd' >/dev/null; then
+if [[ -z "$driver" ]] && ! compgen -G "$vendors/*.icd" >/dev/null; then
   driver=$(ldconfig -p 2>/dev/null | awk '/libnvidia-opencl\.so\.1 / {print $NF; exit}')
-  for folder in /usr/local/nvidia/lib64 /usr/local/nvidia/lib /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/lib; do
+  # Where container runtimes mount NVIDIA's driver without registering it with ldconfig.
+  for folder in ${KAZESLAM_OPENCL_DRIVER_DIRS:-/usr/local/nvidia/lib64 /usr/local/nvidia/lib}; do
     if [[ -z "$driver" && -e "$folder/libnvidia-opencl.so.1" ]]; then driver="$folder/libnvidia-opencl.so.1"; fi
   done
-  [[ -n "$driver" ]] || { echo "opencl_gpu_check.sh: no ICD file in /etc/OpenCL/vendors and no libnvidia-opencl.so.1 found" >&2; exit 1; }
+  [[ -n "$driver" ]] || { echo "opencl_gpu_check.sh: no ICD file in $vendors and no libnvidia-opencl.so.1 found" >&2; exit 1; }
 fi
 if [[ -n "$driver" ]]; then
-  mkdir -p /tmp/kazeslam_icd
-  echo "$driver" > /tmp/kazeslam_icd/driver.icd
-  export OCL_ICD_VENDORS=/tmp/kazeslam_icd
+  icd_dir=$(mktemp -d)
+  trap 'rm -rf "$icd_dir"' EXIT
+  echo "$driver" > "$icd_dir/driver.icd"
+  export OCL_ICD_VENDORS=$icd_dir
 fi
 {
   echo "date: $(date -u +%FT%TZ)"
-  echo "OpenCL driver: ${driver:-$(cat /etc/OpenCL/vendors/*.icd | tr '\n' ' ')}"
+  echo "OpenCL driver: ${driver:-$(cat "$vendors"/*.icd | tr '\n' ' ')}"
   command -v nvidia-smi >/dev/null && nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader
   nproc
 } | tee "$out/machine.txt"
