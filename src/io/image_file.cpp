@@ -8,6 +8,18 @@
 
 namespace kazeslam::io {
 
+cv::Mat read_image(const std::filesystem::path& path, int flags) {
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("image file not found: " + path.string());
+  cv::Mat image;
+  try {
+    image = cv::imread(path.string(), flags);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("cannot decode image " + path.string() + ": " + e.what());
+  }
+  if (image.empty()) throw std::runtime_error("cannot decode image " + path.string());
+  return image;
+}
+
 void write_image(const std::filesystem::path& path, const cv::Mat& image) {
   // OpenCV's own message for this names neither the file nor the extension.
   if (!cv::haveImageWriter(path.string())) {

@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "io/sequence_readers.hpp"
+#include "kazeslam/io/image_file.hpp"
 
 namespace kazeslam::io::detail {
 
@@ -23,12 +24,11 @@ class ImageListSequence final : public Sequence {
 
  private:
   cv::Mat read_image(std::size_t index, ImageMode mode) override {
-    const fs::path& file = images_[index];
-    const std::string frame = " (frame " + std::to_string(index) + " of " + name() + ")";
-    if (!fs::is_regular_file(file)) throw std::runtime_error("image file not found: " + file.string() + frame);
-    cv::Mat image = cv::imread(file.string(), mode == ImageMode::Grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-    if (image.empty()) throw std::runtime_error("cannot decode image " + file.string() + frame);
-    return image;
+    try {
+      return io::read_image(images_[index], mode == ImageMode::Grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string(e.what()) + " (frame " + std::to_string(index) + " of " + name() + ")");
+    }
   }
 
   std::vector<fs::path> images_;

@@ -11,6 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "kazeslam/io/image_file.hpp"
+
 namespace kazeslam::render {
 
 namespace fs = std::filesystem;
@@ -172,9 +174,7 @@ std::vector<Texture> load_textures(const fs::path& dir) {
   }
   std::vector<Texture> textures;
   for (const fs::path& file : files) {
-    const cv::Mat image = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-    if (image.empty()) throw std::runtime_error("cannot decode texture image " + file.string());
-    textures.emplace_back(image);
+    textures.emplace_back(io::read_image(file, cv::IMREAD_GRAYSCALE));
   }
   return textures;
 }

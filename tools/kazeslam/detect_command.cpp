@@ -36,13 +36,7 @@ struct DetectArgs {
 
 cv::Mat load_image(const DetectArgs& args) {
   if (!std::filesystem::exists(args.image)) throw std::runtime_error("image not found: " + args.image);
-  cv::Mat grey;
-  try {
-    grey = cv::imread(args.image, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {  // a header claiming more pixels than OpenCV reads, say
-    throw std::runtime_error("cannot decode image: " + args.image + ": " + e.what());
-  }
-  if (grey.empty()) throw std::runtime_error("cannot decode image: " + args.image);
+  cv::Mat grey = io::read_image(args.image, cv::IMREAD_GRAYSCALE);
   if (args.width == 0 && args.height == 0) return grey;
   if (args.width <= 0 || args.height <= 0) {
     throw std::invalid_argument("--width and --height go together and must be positive, got " +

@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "kazeslam/eval/repeatability.hpp"
+#include "kazeslam/io/image_file.hpp"
 #include "kazeslam/scalespace/feature2d.hpp"
 #include "timing.hpp"
 
@@ -98,17 +99,6 @@ Sequence locate_sequence(const std::filesystem::path& directory) {
   return sequence;
 }
 
-cv::Mat load_grey(const std::filesystem::path& path) {
-  cv::Mat grey;
-  try {
-    grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("cannot decode image: " + path.string() + ": " + e.what());
-  }
-  if (grey.empty()) throw std::runtime_error("cannot decode image: " + path.string());
-  return grey;
-}
-
 struct DetectorRow {
   std::string detector;
   std::array<std::size_t, kImagesPerSequence> keypoints{};
@@ -118,7 +108,9 @@ struct DetectorRow {
 std::vector<DetectorRow> evaluate(const Sequence& sequence, const RepeatabilityArgs& args,
                                   scalespace::BackendKind backend) {
   std::array<cv::Mat, kImagesPerSequence> images;
-  for (std::size_t i = 0; i < images.size(); ++i) images[i] = load_grey(sequence.images[i]);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    images[i] = io::read_image(sequence.images[i], cv::IMREAD_GRAYSCALE);
+  }
 
   std::vector<DetectorRow> rows;
   for (const std::string& name : args.detectors) {
