@@ -12,7 +12,7 @@ build=build
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) [[ $# -ge 2 ]] || { echo "make_kit.sh: --build needs a folder" >&2; exit 2; }; build=$2; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "make_kit.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done

@@ -23,7 +23,7 @@ while [[ $# -gt 0 ]]; do
       [[ $# -ge 2 ]] || { echo "opencl_gpu_check.sh: $1 needs a value" >&2; exit 2; }
       case "$1" in --kit) kit=$2 ;; --out) out=$2 ;; --min-time) min_time=$2 ;; esac
       shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "opencl_gpu_check.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
