@@ -5,7 +5,6 @@
 
 #include <algorithm>
 
-#include <Eigen/Core>
 #include <hwy/highway.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -76,6 +75,39 @@ void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, st
   }
 }
 
+// Copies columns [first, last) of the lower triangle onto the upper one. Below the diagonal block, pairs
+// of rows of pairs of columns go through two vectors of two: each vector of P(i..i+1, j) comes down a
+// column and, interleaved with its neighbour column's, lands as P(j..j+1, i) along a column, so that
+// loads and stores are both contiguous (the scalar transpose stored one entry at a time, ldp apart).
+void MirrorLowerColumns(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last) {
+  const auto at = [&](std::size_t i, std::size_t j) -> double& { return p[i + j * ldp]; };
+  for (std::size_t j = first; j < last; ++j) {
+    for (std::size_t i = j + 1; i < last; ++i) at(j, i) = at(i, j);
+  }
+  std::size_t i = last;
+#if HWY_TARGET != HWY_SCALAR  // which has vectors of one lane and no interleaving
+  {
+    const hn::FixedTag<double, 2> d;
+    for (; i + 2 <= n; i += 2) {
+      std::size_t j = first;
+      for (; j + 2 <= last; j += 2) {
+        const auto left = hn::LoadU(d, &at(i, j));       // P(i, j), P(i + 1, j)
+        const auto right = hn::LoadU(d, &at(i, j + 1));  // P(i, j + 1), P(i + 1, j + 1)
+        hn::StoreU(hn::InterleaveLower(d, left, right), d, &at(j, i));
+        hn::StoreU(hn::InterleaveUpper(d, left, right), d, &at(j, i + 1));
+      }
+      for (; j < last; ++j) {
+        at(j, i) = at(i, j);
+        at(j, i + 1) = at(i + 1, j);
+      }
+    }
+  }
+#endif
+  for (; i < n; ++i) {
+    for (std::size_t j = first; j < last; ++j) at(j, i) = at(i, j);
+  }
+}
+
 }  // namespace kazeslam::slam::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -84,19 +116,10 @@ namespace kazeslam::slam::kernels {
 
 HWY_EXPORT(SubtractGram);
 
+HWY_EXPORT(MirrorLowerColumns);
+
 void mirror_lower_columns(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last) {
-  using Matrix = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-  Matrix matrix(p, static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n), Eigen::OuterStride<>(ldp));
-  const auto column = static_cast<Eigen::Index>(first);
-  const auto width = static_cast<Eigen::Index>(last - first);
-  // Square tiles, so that both the reads down the columns and the writes along the rows stay in cache.
-  for (Eigen::Index row = column + width; row < matrix.rows(); row += width) {
-    const Eigen::Index height = std::min(width, matrix.rows() - row);
-    matrix.block(column, row, width, height) = matrix.block(row, column, height, width).transpose();
-  }
-  for (Eigen::Index j = 0; j < width; ++j) {
-    for (Eigen::Index i = j + 1; i < width; ++i) matrix(column + j, column + i) = matrix(column + i, column + j);
-  }
+  HWY_DYNAMIC_DISPATCH(MirrorLowerColumns)(p, n, ldp, first, last);
 }
 
 void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw) {

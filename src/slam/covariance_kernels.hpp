@@ -16,7 +16,8 @@ namespace kazeslam::slam::kernels {
 void subtract_gram(double* p, std::size_t n, std::size_t ldp, const double* w, std::size_t k, std::size_t ldw);
 
 // Copies columns [first, last) of the lower triangle of the n x n column-major `p` onto rows [first,
-// last) of the upper one (at most a few dozen columns: they are copied as one tile width).
+// last) of the upper one, dispatched as subtract_gram. A few dozen columns at a time keep the lines of
+// the columns being read in cache.
 void mirror_lower_columns(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last);
 
 }  // namespace kazeslam::slam::kernels

@@ -1,5 +1,6 @@
-// The dispatched covariance kernel against Eigen's plain product, for sizes around the vector width and
-// the column blocks, and leading dimensions above the sizes, on every compiled instruction set.
+// The dispatched covariance kernels against Eigen's plain product and a plain copy, for sizes around the
+// vector width and the column blocks, and leading dimensions above the sizes, on every compiled
+// instruction set.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -41,6 +42,32 @@ void expect_subtract_gram_matches_eigen() {
 
 TEST(CovarianceKernels, SubtractGramMatchesEigenAndIsSymmetric) {
   test::on_every_instruction_set([](const char*) { expect_subtract_gram_matches_eigen(); });
+}
+
+// Every column range of small matrices, odd and even, inside a larger leading dimension: the upper
+// triangle's rows [first, last) become the lower triangle's columns, and nothing else changes.
+void expect_mirror_copies_exactly_the_columns() {
+  std::srand(5);
+  for (const Eigen::Index n : {1, 2, 3, 4, 5, 8, 9, 17, 33}) {
+    const Eigen::MatrixXd original = Eigen::MatrixXd::Random(n + 3, n);
+    for (Eigen::Index first = 0; first < n; ++first) {
+      for (Eigen::Index last = first + 1; last <= n; ++last) {
+        SCOPED_TRACE("n = " + std::to_string(n) + ", columns " + std::to_string(first) + ".." + std::to_string(last));
+        Eigen::MatrixXd p = original;
+        kernels::mirror_lower_columns(p.data(), static_cast<std::size_t>(n), static_cast<std::size_t>(n + 3),
+                                      static_cast<std::size_t>(first), static_cast<std::size_t>(last));
+        Eigen::MatrixXd expected = original;
+        for (Eigen::Index j = first; j < last; ++j) {
+          for (Eigen::Index i = j + 1; i < n; ++i) expected(j, i) = original(i, j);
+        }
+        EXPECT_TRUE(p == expected);
+      }
+    }
+  }
+}
+
+TEST(CovarianceKernels, MirrorCopiesExactlyTheLowerColumns) {
+  test::on_every_instruction_set([](const char*) { expect_mirror_copies_exactly_the_columns(); });
 }
 
 }  // namespace
