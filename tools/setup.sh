@@ -15,6 +15,7 @@ packages=(
   libeigen3-dev libtbb-dev libhwy-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ocl-icd-opencl-dev opencl-headers pocl-opencl-icd clinfo
+  clang-15
 )
 
 missing=()

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "kazeslam: error: " << e.what() << "\n";
     return 1;
+  } catch (...) {
+    std::cerr << "kazeslam: error: an exception of unknown type\n";
+    return 1;
   }
   return 0;
 }

@@ -180,7 +180,11 @@ void plot_trajectory_errors(const std::string& path, const eval::Trajectory& gro
   all_points.insert(all_points.end(), estimate_points.begin(), estimate_points.end());
 
   const cv::Rect top_area(kMarginLeft, kPanelGap, kWidth - kMarginLeft - kMarginRight, kTopViewHeight);
-  const auto [across, up] = top_view_axes(all_points, top_area);
+  // Named references rather than a structured binding: C++20 lets a lambda capture one, but clang does
+  // only from version 16.
+  const std::array<Axis, 2> axes = top_view_axes(all_points, top_area);
+  const Axis& across = axes[0];
+  const Axis& up = axes[1];
   const char* axis_names[] = {"x", "y", "z"};
   const std::string across_name = std::string(axis_names[view[0]]) + " [m]";
   draw_axes(canvas, across, up, across_name,
