@@ -153,7 +153,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     active_queue_ = queue_.get();
     // Work-groups of 8 rows of 128 pixels (32 x 8 work-items of float4 on a GPU, the common choice there;
     // on PoCL the fastest measured), fewer rows where a device allows fewer work-items.
-    vector_width_ = opencl::kernel_vector_width(device_->device());
+    vector_width_ = device_->vector_width();
     row_group_width_ = kRowGroupPixels / static_cast<std::size_t>(vector_width_);
     group_height_ = std::clamp<std::size_t>(device_->device().max_work_group_size / kGroupWidth, 1, 8);
     in_bands_ = options.schedule == OpenClSchedule::Bands ||

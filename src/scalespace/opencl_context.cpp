@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 #include <unistd.h>
 
@@ -394,20 +395,27 @@ BuiltProgram build_program(cl_context context, const DeviceInfo& device, std::st
   return built;
 }
 
-int kernel_vector_width(const DeviceInfo& device) {
+int kernel_vector_width(const DeviceInfo& device, int requested) {
+  if (requested != 0) {
+    if (requested != 4 && requested != 8 && requested != 16) {
+      throw std::invalid_argument("OpenCL vector width " + std::to_string(requested) + " (expected 0, 4, 8 or 16)");
+    }
+    return requested;
+  }
   if (device.is_gpu()) return 4;
   int width = 4;
   while (width < 16 && static_cast<cl_uint>(width) < device.preferred_float_vector_width) width *= 2;
   return width;
 }
 
-std::string kernel_build_options(const DeviceInfo& device) {
-  std::string options = "-cl-std=CL1.2 -DVECTOR_WIDTH=" + std::to_string(kernel_vector_width(device));
+std::string kernel_build_options(const DeviceInfo& device, int vector_width) {
+  std::string options = "-cl-std=CL1.2 -DVECTOR_WIDTH=" + std::to_string(vector_width);
   if (device.correctly_rounded_divide_sqrt) options += " -cl-fp32-correctly-rounded-divide-sqrt";
   return options;
 }
 
-DeviceContext::DeviceContext(DeviceInfo device, const OpenClOptions& options) : device_(std::move(device)) {
+DeviceContext::DeviceContext(DeviceInfo device, const OpenClOptions& options)
+    : device_(std::move(device)), vector_width_(kernel_vector_width(device_, options.vector_width)) {
   cl_int status = CL_SUCCESS;
   const cl_context_properties properties[] = {CL_CONTEXT_PLATFORM,
                                               reinterpret_cast<cl_context_properties>(device_.platform), 0};
@@ -417,15 +425,18 @@ DeviceContext::DeviceContext(DeviceInfo device, const OpenClOptions& options) : 
       !options.cache_programs ? std::filesystem::path()
       : options.program_cache_dir.empty() ? default_program_cache_dir()
                                           : options.program_cache_dir;
-  program_ = build_program(context_.get(), device_, kernel_source(), kernel_build_options(device_), cache_dir);
+  program_ =
+      build_program(context_.get(), device_, kernel_source(), kernel_build_options(device_, vector_width_), cache_dir);
 }
 
 std::shared_ptr<const DeviceContext> DeviceContext::acquire(const OpenClOptions& options) {
   static std::mutex mutex;
-  static std::map<cl_device_id, std::weak_ptr<const DeviceContext>> contexts;
+  // One program per device and vector width.
+  static std::map<std::pair<cl_device_id, int>, std::weak_ptr<const DeviceContext>> contexts;
   DeviceInfo device = select_device(options.device);
+  const int vector_width = kernel_vector_width(device, options.vector_width);
   const std::lock_guard lock(mutex);
-  std::weak_ptr<const DeviceContext>& slot = contexts[device.id];
+  std::weak_ptr<const DeviceContext>& slot = contexts[{device.id, vector_width}];
   std::shared_ptr<const DeviceContext> context = slot.lock();
   if (!context) {
     context = std::make_shared<const DeviceContext>(std::move(device), options);

@@ -127,24 +127,27 @@ class DeviceContext {
   DeviceContext(DeviceInfo device, const OpenClOptions& options);
 
   const DeviceInfo& device() const { return device_; }
+  int vector_width() const { return vector_width_; }  // VECTOR_WIDTH of the built program
   cl_context context() const { return context_.get(); }
   cl_program program() const { return program_.program.get(); }
   ProgramOrigin program_origin() const { return program_.origin; }
 
  private:
   DeviceInfo device_;
+  int vector_width_;
   Context context_;
   BuiltProgram program_;
 };
 
-// The pixels per work-item of the row kernels (VECTOR_WIDTH of kernels/common.cl): 4 on GPUs, where a
-// float4 per work-item keeps loads coalesced; on other devices their preferred float vector width,
-// between 4 and 16 (16 with AVX-512).
-int kernel_vector_width(const DeviceInfo& device);
+// The pixels per work-item of the row kernels (VECTOR_WIDTH of kernels/common.cl): `requested` unless it
+// is 0 (OpenClOptions::vector_width; std::invalid_argument unless 0, 4, 8 or 16), else 4 on GPUs, where
+// a float4 per work-item keeps loads coalesced, and on other devices their preferred float vector
+// width, between 4 and 16 (16 with AVX-512).
+int kernel_vector_width(const DeviceInfo& device, int requested = 0);
 
-// The build options of the scale-space kernels on a device: OpenCL C 1.2, the vector width, and
-// correctly rounded division and square root where the device offers them (the contrast histogram's
-// bins then match the reference's exactly).
-std::string kernel_build_options(const DeviceInfo& device);
+// The build options of the scale-space kernels on a device for that vector width: OpenCL C 1.2, the
+// width, and correctly rounded division and square root where the device offers them (the contrast
+// histogram's bins then match the reference's exactly).
+std::string kernel_build_options(const DeviceInfo& device, int vector_width);
 
 }  // namespace kazeslam::scalespace::opencl

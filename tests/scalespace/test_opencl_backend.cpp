@@ -96,6 +96,51 @@ TEST(OpenClBackend, TheTwoSchedulesGiveTheSameResults) {
   }
 }
 
+// Each lane computes its own pixel, so the vector width changes nothing: the same keypoints and level
+// images at 4 (a GPU's width), 8 and 16 pixels per work-item, in both schedules. This runs a GPU's
+// kernel configuration (4 lanes, whole-image passes) on whatever device the tests have.
+TEST(OpenClBackend, EveryVectorWidthGivesTheSameResults) {
+  KAZESLAM_SKIP_WITHOUT_OPENCL();
+  const cv::Mat image = test::textured_image(331, 247);
+  Detector reference({}, BackendKind::Reference, 1);
+  const Keypoints expected = reference.detect(image);
+  ASSERT_GE(expected.size(), 50u);
+  std::optional<Detector> first;  // the first configuration's, which every other must equal bit for bit
+  Keypoints first_keypoints;
+  for (const OpenClSchedule schedule : kSchedules) {
+    for (const int width : {4, 8, 16}) {
+      SCOPED_TRACE(std::string(to_string(schedule)) + ", vector width " + std::to_string(width));
+      OpenClOptions options = with_schedule(schedule);
+      options.vector_width = width;
+      std::optional<Detector> later;
+      Detector& opencl = (first ? later : first).emplace(DetectorOptions{}, BackendKind::OpenCL, 1, options);
+      const Keypoints keypoints = opencl.detect(image);
+      expect_keypoints_agree(keypoints, expected);
+      if (!later) {
+        first_keypoints = keypoints;
+        continue;
+      }
+      EXPECT_TRUE(identical(keypoints, first_keypoints));
+      for (std::size_t i = 0; i < opencl.plan()->level_count(); ++i) {
+        EXPECT_EQ(cv::norm(opencl.backend().level(i).evolved, first->backend().level(i).evolved, cv::NORM_INF), 0.0)
+            << "level " << i;
+        EXPECT_EQ(cv::norm(opencl.backend().level(i).response, first->backend().level(i).response, cv::NORM_INF),
+                  0.0)
+            << "level " << i;
+      }
+    }
+  }
+}
+
+TEST(OpenClBackend, AnUnsupportedVectorWidthGivesAClearError) {
+  KAZESLAM_SKIP_WITHOUT_OPENCL();
+  OpenClOptions options;
+  options.vector_width = 6;
+  const std::string message =
+      test::message_of<std::invalid_argument>([&] { Detector({}, BackendKind::OpenCL, 1, options); });
+  EXPECT_EQ(message, "OpenCL vector width 6 (expected 0, 4, 8 or 16)");
+}
+
 TEST(OpenClBackend, RepeatedAndResizedDetectionsAreIdentical) {
   KAZESLAM_SKIP_WITHOUT_OPENCL();
   const cv::Mat large = test::textured_image(640, 480);
@@ -193,7 +238,7 @@ TEST(OpenClProgramCache, ACorruptEntryIsRebuilt) {
   OpenClOptions uncached;
   uncached.cache_programs = false;
   const opencl::DeviceContext holder(device, uncached);
-  const std::string options = opencl::kernel_build_options(device);
+  const std::string options = opencl::kernel_build_options(device, holder.vector_width());
   const auto build = [&] {
     return opencl::build_program(holder.context(), device, opencl::kernel_source(), options, dir);
   };
@@ -242,7 +287,7 @@ TEST(OpenClProgram, ABuildErrorCarriesTheBuildLog) {
   const opencl::DeviceContext holder(device, uncached);
   const std::string message = test::message_of<std::runtime_error>([&] {
     opencl::build_program(holder.context(), device, "__kernel void broken(__global float* a) { a[0] = b; }",
-                          opencl::kernel_build_options(device), {});
+                          opencl::kernel_build_options(device, holder.vector_width()), {});
   });
   EXPECT_NE(message.find("CL_BUILD_PROGRAM_FAILURE"), std::string::npos) << message;
   const std::size_t log = message.find("build log:\n");

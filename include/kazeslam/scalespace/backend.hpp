@@ -83,6 +83,10 @@ struct OpenClOptions {
   std::filesystem::path program_cache_dir;
   bool cache_programs = true;
   OpenClSchedule schedule = OpenClSchedule::Auto;
+  // Pixels per work-item of the row kernels: 4, 8 or 16, or 0 for the device's own (4 on GPUs, the
+  // preferred float vector width on CPUs). Setting 4 on a CPU device runs a GPU's kernel configuration
+  // there, as the tests do.
+  int vector_width = 0;
 };
 
 // What a caller can do with the candidates of the finer levels while the coarser ones are computed: a
