@@ -143,7 +143,7 @@ class DeviceContext {
 // is 0 (OpenClOptions::vector_width; std::invalid_argument unless 0, 4, 8 or 16), else 4 on GPUs, where
 // a float4 per work-item keeps loads coalesced, and on other devices their preferred float vector
 // width, between 4 and 16 (16 with AVX-512).
-int kernel_vector_width(const DeviceInfo& device, int requested = 0);
+int kernel_vector_width(const DeviceInfo& device, int requested);
 
 // The build options of the scale-space kernels on a device for that vector width: OpenCL C 1.2, the
 // width, and correctly rounded division and square root where the device offers them (the contrast

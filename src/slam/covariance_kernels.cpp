@@ -78,7 +78,7 @@ void SubtractGram(double* p, std::size_t n, std::size_t ldp, const double* w, st
 // Copies columns [first, last) of the lower triangle onto the upper one. Below the diagonal block, pairs
 // of rows of pairs of columns go through two vectors of two: each vector of P(i..i+1, j) comes down a
 // column and, interleaved with its neighbour column's, lands as P(j..j+1, i) along a column, so that
-// loads and stores are both contiguous (the scalar transpose stored one entry at a time, ldp apart).
+// loads and stores are both contiguous (an entry-by-entry transpose stores ldp doubles apart).
 void MirrorLowerColumns(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last) {
   const auto at = [&](std::size_t i, std::size_t j) -> double& { return p[i + j * ldp]; };
   for (std::size_t j = first; j < last; ++j) {
@@ -115,7 +115,6 @@ HWY_AFTER_NAMESPACE();
 namespace kazeslam::slam::kernels {
 
 HWY_EXPORT(SubtractGram);
-
 HWY_EXPORT(MirrorLowerColumns);
 
 void mirror_lower_columns(double* p, std::size_t n, std::size_t ldp, std::size_t first, std::size_t last) {
