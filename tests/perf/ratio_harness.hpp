@@ -6,9 +6,10 @@
 // the caches and the memory bandwidth) over both sides; the medians ignore the rounds hit hardest.
 //
 // What does not cancel is the kind of machine: the cpu backend's vectors are twice as wide with AVX-512
-// while OpenCV's and the reference's code gains less from it, and the two CPUs this project has run on
-// give ratios up to 2x apart (docs/performance.md, "Timing regression tests"). So each floor is committed
-// per machine kind, the CPU's vendor and the instruction set the cpu backend dispatches to, with the
+// while OpenCV's and the reference's code gains less from it, and the CPUs this project has run on give
+// ratios up to 2x apart (docs/performance.md, "Timing regression tests"). So each floor is committed per
+// machine kind, the CPU's vendor, the instruction set the cpu backend dispatches to and the CPU model
+// (or per vendor and instruction set, for floors measured before the model was recorded), with the
 // slowdown it is shown to catch there: where a ratio drifts by more than 30% on its own, its floor can
 // only catch a larger regression. A kind with no committed floor is held to the smallest of them: a
 // looser check, which the output says.
@@ -40,32 +41,50 @@
 
 namespace kazeslam::test {
 
-// "GenuineIntel AVX3", "AuthenticAMD AVX2": the CPU vendor (from /proc/cpuinfo, "unknown-vendor" where
-// it has none) and the instruction set the cpu backend dispatches to.
+// The CPU as /proc/cpuinfo names it: its first value of `key` ("vendor_id", "cpu family", "model"), or
+// `missing` where it has none.
+inline std::string cpuinfo_value(const std::string& key, const std::string& missing) {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind(key, 0) != 0) continue;
+    const std::size_t colon = line.find(':');
+    if (line.find_first_not_of(" \t", key.size()) != colon) continue;  // "model" is also "model name"'s start
+    if (colon + 2 <= line.size()) return line.substr(colon + 2);
+    break;
+  }
+  return missing;
+}
+
+// "GenuineIntel AVX3", "AuthenticAMD AVX2": the CPU vendor and the instruction set the cpu backend
+// dispatches to.
+inline const std::string& machine_family() {
+  static const std::string family = cpuinfo_value("vendor_id", "unknown-vendor") + " " + scalespace::cpu_simd_target();
+  return family;
+}
+
+// "GenuineIntel AVX3 6/106": the family and the CPU's family/model numbers. Two hosts of one family can
+// differ by more than a floor's margin: an Intel AVX3 host measured on 2026-12-14 ran OpenCV's AKAZE in
+// 42-44 ms of CPU time, a 6/106 one on 2026-12-23 in 62-103 ms, against 6.7-8.0 times less for the cpu
+// backend where the first host's ratio was 4.6-4.9x.
 inline const std::string& machine_kind() {
-  static const std::string kind = [] {
-    std::ifstream cpuinfo("/proc/cpuinfo");
-    std::string vendor = "unknown-vendor";
-    for (std::string line; std::getline(cpuinfo, line);) {
-      if (line.rfind("vendor_id", 0) != 0) continue;
-      const std::size_t colon = line.find(':');
-      if (colon != std::string::npos && colon + 2 <= line.size()) vendor = line.substr(colon + 2);
-      break;
-    }
-    return vendor + " " + scalespace::cpu_simd_target();
-  }();
+  static const std::string kind =
+      machine_family() + " " + cpuinfo_value("cpu family", "?") + "/" + cpuinfo_value("model", "?");
   return kind;
 }
 
-// A floor, the machine kind it was measured on and the slowdown it is shown to catch there (a fraction
-// of the candidate's time: 0.3, 0.5 or 3, the slowdowns the perf.injected_* tests inject).
+// A floor, the machines it was measured on and the slowdown it is shown to catch there (a fraction of
+// the candidate's time: 0.3, 0.5 or 3, the slowdowns the perf.injected_* tests inject).
 struct MachineFloor {
-  std::string machine;  // as machine_kind() names it
+  // A machine_kind() ("GenuineIntel AVX3 6/106"), or a machine_family() ("AuthenticAMD AVX2") for the
+  // floors measured before the model was recorded, which hold for every model of the family that has
+  // no floor of its own.
+  std::string machine;
   double floor;
   double catches = 0.3;
 };
 
-// The floor that holds on this machine: its kind's, else the smallest committed (measured_here false).
+// The floor that holds on this machine: its kind's, else its family's, else the smallest committed
+// (measured_here false).
 struct FloorHere {
   MachineFloor committed;
   bool measured_here;
@@ -73,8 +92,10 @@ struct FloorHere {
 
 inline FloorHere floor_here(const std::vector<MachineFloor>& floors) {
   if (floors.empty()) throw std::invalid_argument("a ratio check needs at least one floor");
-  for (const MachineFloor& f : floors) {
-    if (f.machine == machine_kind()) return {f, true};
+  for (const std::string& machine : {machine_kind(), machine_family()}) {
+    for (const MachineFloor& f : floors) {
+      if (f.machine == machine) return {f, true};
+    }
   }
   const auto smallest = std::min_element(floors.begin(), floors.end(),
                                          [](const MachineFloor& a, const MachineFloor& b) { return a.floor < b.floor; });
@@ -155,12 +176,12 @@ inline const char* time_base_name(TimeBase time) {
   return time == TimeBase::ProcessCpu ? "CPU time" : "the calling thread's CPU time";
 }
 
-// "cpu detect vs OpenCV AKAZE: 3.61x (floor 3.10x on GenuineIntel AVX3, candidate median 12.40 ms,
+// "cpu detect vs OpenCV AKAZE: 3.61x (floor 3.10x on GenuineIntel AVX3 6/106, candidate median 12.40 ms,
 // baseline 44.76 ms of CPU time, 31 rounds)"
 inline std::string describe(const RatioCheck& check, const FloorHere& floor, const RatioMeasurement& measured) {
   std::ostringstream line;
   line << std::fixed << std::setprecision(2) << check.name << ": " << measured.ratio << "x (floor "
-       << floor.committed.floor << "x " << (floor.measured_here ? "on " : "committed, the smallest: none for ") << machine_kind()
+       << floor.committed.floor << "x " << (floor.measured_here ? "on " + floor.committed.machine : "committed, the smallest: none for " + machine_kind())
        << ", candidate median " << measured.candidate_median_ms << " ms, baseline " << measured.baseline_median_ms
        << " ms of " << time_base_name(check.time) << ", " << check.rounds << " rounds";
   if (const double slowdown = injected_slowdown(); slowdown > 0.0) {

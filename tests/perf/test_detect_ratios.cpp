@@ -51,8 +51,14 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   //   (OpenCV 65-100 ms of CPU time, ours 7.7-11.5 ms), 30% slower 6.17-6.85x in 10. That leaves no floor
   //   with a margin on both sides (7.16-7.49x, under 5% each), so the floor is committed to catch 50%
   //   (at most 9.31 / 1.5 = 6.2x) and leaves 10% below the smallest ratio measured.
+  // - GenuineIntel AVX3 6/106 (2026-12-23, an Intel host slower than the first for both sides, OpenCV
+  //   most: 62-103 ms against ours 9.2-13 ms): 6.70-7.98x in 16 runs, 4 of them beside a busy loop,
+  //   bimodal (OpenCV at 62-69 or at 88-103 ms), and 6.81-8.11x in 6 more in a noisier phase ten
+  //   minutes later. A 30% slowdown gives at most 6.24x: a floor between would leave 3-4% on either
+  //   side, too little for another phase of the host, so the floor catches 50% (at most 5.41x), 12%
+  //   below the smallest ratio and 9% above the slowed ones.
   test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 4.2, 0.5}, {"AuthenticAMD AVX2", 6.8, 0.5}},
+                                     {{"GenuineIntel AVX3 6/106", 5.9, 0.5}, {"GenuineIntel AVX3", 4.2, 0.5}, {"AuthenticAMD AVX2", 6.8, 0.5}},
                                      31},
                                     [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
 }
@@ -71,9 +77,13 @@ TEST(DetectRatio, CpuAgainstReference) {
   // runs before the speedups, 26.4-35.9x in 4 after, and up to 48x in a CI run (the reference at 503
   // ms, ours 10.4). No floor separates a 30%, 50%, 100% or even 150% slowdown from that drift (the
   // clean-clone run measured 19.4x with ours 2.5 times slower, above the floor); the floor there leaves
-  // 14% below the smallest ratio and catches a 4x slowdown (a fraction of 3: at most 48 / 4 = 12x).
+  // 14% below the smallest ratio and catches a 4x slowdown (a fraction of 3: at most 48 / 4 = 12x). On
+  // GenuineIntel AVX3 6/106 (2026-12-23) the same: 22.98-24.77x in 16 runs over 6 minutes (the
+  // reference 208-247 ms), then for minutes the reference at 300-500 ms and the ratio up to 38.2x, 30%
+  // slower up to 30.3x; the floor leaves 17% below the smallest ratio (22.80x) and catches a 4x
+  // slowdown (at most 38.2 / 4 = 9.6x).
   test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread",
-                                     {{"GenuineIntel AVX3", 15.5, 0.5}, {"AuthenticAMD AVX2", 19.0, 3.0}},
+                                     {{"GenuineIntel AVX3 6/106", 19.0, 3.0}, {"GenuineIntel AVX3", 15.5, 0.5}, {"AuthenticAMD AVX2", 19.0, 3.0}},
                                      11},
                                     [&] { cpu.detect(image); }, [&] { reference.detect(image); });
 }

@@ -43,14 +43,18 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // 5% more); the floor leaves about 9% on either side. AuthenticAMD AVX2 (2026-12-17): 1.09-1.27x in 9
   // runs, both sides' times drifting up to 2x over minutes; a 30% slower filter 0.86-1.00x, within that
   // drift, so the floor there leaves 10% below the smallest ratio and catches a 50% slowdown (at most
-  // 1.27 / 1.5 = 0.85x).
+  // 1.27 / 1.5 = 0.85x). GenuineIntel AVX3 6/106 (2026-12-23): 1.13-1.33x in 34 runs, 4 beside a busy
+  // loop, and a 30% slower filter 0.94-1.17x in 20: in a phase of the host the product took 1.5 times
+  // its usual time while the filter did not, which puts the unslowed ratio up to 1.52x and a 50%
+  // slowdown up to 1.01x. No floor separates 30% or 50% there with a margin; the floor leaves 12% below
+  // the smallest ratio and catches a 4x slowdown (at most 1.52 / 4 = 0.38x).
   // On one thread, as the matrix product: the covariance update's parallel loops would add the TBB
   // workers' hand-offs to the CPU time (1.03-1.08x measured with two threads), a cost of the schedule
   // rather than of the filter's code.
   tbb::task_arena one_thread(1);
   test::expect_ratio_at_least_floor(
       {"1-point RANSAC filter frame, 50 inverse-depth features, 1 thread, vs fixed 208x208 matrix product",
-       {{"GenuineIntel AVX3", 1.12}, {"AuthenticAMD AVX2", 0.98, 0.5}},
+       {{"GenuineIntel AVX3 6/106", 1.0, 3.0}, {"GenuineIntel AVX3", 1.12}, {"AuthenticAMD AVX2", 0.98, 0.5}},
        201},
       [&] { one_thread.execute([&] { test::predict_and_ransac_update(world, camera, ++frame, random); }); },
       [&] { product.run(); });

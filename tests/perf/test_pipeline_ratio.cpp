@@ -71,10 +71,12 @@ TEST(PipelineRatio, TrackerThreadWorkAgainstSequential) {
   // waiting for a worker thread (2026-12-17 evening), 2.24-2.59x in 11 runs there, 50% slower 1.45-1.65x
   // in 3 (at most 1.73x); the floor leaves 13% below and 13% above. No Intel machine was at hand
   // since: its floor is lowered by the same 16% the AMD ratios fell (2.70 -> 2.3x: 50% slower at most
-  // 3.77 x 0.84 / 1.5 = 2.1x there), an estimate until it is re-measured.
+  // 3.77 x 0.84 / 1.5 = 2.1x there), an estimate for that host. GenuineIntel AVX3 6/106 (2026-12-23, a
+  // slower Intel host) measured 2.19-2.80x in 22 runs, 4 beside a busy loop, below that estimate in 2:
+  // 50% slower at most 1.87x, so its floor leaves 9% below the smallest ratio and 7% above the slowed.
   test::expect_ratio_at_least_floor(
       {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST",
-       {{"GenuineIntel AVX3", 2.3, 0.5}, {"AuthenticAMD AVX2", 1.95, 0.5}},
+       {{"GenuineIntel AVX3 6/106", 2.0, 0.5}, {"GenuineIntel AVX3", 2.3, 0.5}, {"AuthenticAMD AVX2", 1.95, 0.5}},
        9,
        test::TimeBase::CallerThreadCpu},
       [&] { track(frames.directory(), Schedule::Pipelined, *detector); },
