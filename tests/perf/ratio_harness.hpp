@@ -64,8 +64,8 @@ inline const std::string& machine_family() {
 
 // "GenuineIntel AVX3 6/106": the family and the CPU's family/model numbers. Two hosts of one family can
 // differ by more than a floor's margin: an Intel AVX3 host measured on 2026-12-14 ran OpenCV's AKAZE in
-// 42-44 ms of CPU time, a 6/106 one on 2026-12-23 in 62-103 ms, against 6.7-8.0 times less for the cpu
-// backend where the first host's ratio was 4.6-4.9x.
+// 42-44 ms of CPU time and a 6/106 one on 2026-12-23 in 62-103 ms; the cpu backend against it measured
+// 4.6-4.9x on the first and 6.7-8.1x on the second.
 inline const std::string& machine_kind() {
   static const std::string kind =
       machine_family() + " " + cpuinfo_value("cpu family", "?") + "/" + cpuinfo_value("model", "?");
@@ -181,8 +181,14 @@ inline const char* time_base_name(TimeBase time) {
 inline std::string describe(const RatioCheck& check, const FloorHere& floor, const RatioMeasurement& measured) {
   std::ostringstream line;
   line << std::fixed << std::setprecision(2) << check.name << ": " << measured.ratio << "x (floor "
-       << floor.committed.floor << "x " << (floor.measured_here ? "on " + floor.committed.machine : "committed, the smallest: none for " + machine_kind())
-       << ", candidate median " << measured.candidate_median_ms << " ms, baseline " << measured.baseline_median_ms
+       << floor.committed.floor << "x ";
+  if (!floor.measured_here) {
+    line << "committed, the smallest: none for " << machine_kind();
+  } else {
+    line << "on " << floor.committed.machine;
+    if (floor.committed.machine != machine_kind()) line << ", this machine " << machine_kind();
+  }
+  line << ", candidate median " << measured.candidate_median_ms << " ms, baseline " << measured.baseline_median_ms
        << " ms of " << time_base_name(check.time) << ", " << check.rounds << " rounds";
   if (const double slowdown = injected_slowdown(); slowdown > 0.0) {
     line << ", candidate slowed by " << std::setprecision(0) << 100.0 * slowdown << "% on purpose";
