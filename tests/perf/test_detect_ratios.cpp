@@ -80,7 +80,7 @@ TEST(DetectRatio, CpuAgainstReference) {
   // 14% below the smallest ratio and catches a 4x slowdown (a fraction of 3: at most 48 / 4 = 12x). On
   // GenuineIntel AVX3 6/106 (2026-12-23) the same: 22.98-24.77x in 16 runs over 6 minutes (the
   // reference 208-247 ms), then for minutes the reference at 300-500 ms and the ratio up to 38.2x, 30%
-  // slower up to 30.3x; the floor leaves 17% below the smallest ratio (22.80x) and catches a 4x
+  // slower 19.4-31.7x in 8; the floor leaves 17% below the smallest ratio (22.80x) and catches a 4x
   // slowdown (at most 38.2 / 4 = 9.6x).
   test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread",
                                      {{"GenuineIntel AVX3 6/106", 19.0, 3.0}, {"GenuineIntel AVX3", 15.5, 0.5}, {"AuthenticAMD AVX2", 19.0, 3.0}},

@@ -44,7 +44,7 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // runs, both sides' times drifting up to 2x over minutes; a 30% slower filter 0.86-1.00x, within that
   // drift, so the floor there leaves 10% below the smallest ratio and catches a 50% slowdown (at most
   // 1.27 / 1.5 = 0.85x). GenuineIntel AVX3 6/106 (2026-12-23): 1.13-1.33x in 34 runs, 4 beside a busy
-  // loop, and a 30% slower filter 0.94-1.17x in 20: in a phase of the host the product took 1.5 times
+  // loop, and a 30% slower filter 0.94-1.17x in 23: in a phase of the host the product took 1.5 times
   // its usual time while the filter did not, which puts the unslowed ratio up to 1.52x and a 50%
   // slowdown up to 1.01x. No floor separates 30% or 50% there with a margin; the floor leaves 12% below
   // the smallest ratio and catches a 4x slowdown (at most 1.52 / 4 = 0.38x).
