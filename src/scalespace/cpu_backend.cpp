@@ -98,8 +98,11 @@ class CpuBackend final : public ScaleSpaceBackend {
     };
     try {
       times.smoothing += timed([&] { filter(image, base_gaussian_, levels_[0].smoothed); });
-      start_response(0);
+      // After the contrast factor, which sums every thread's scratch: level 0's response as a task beside
+      // it (a small image) could add a thread's scratch while that loop reads them (ThreadSanitizer
+      // found it, docs/design.md).
       times.contrast += timed([&] { contrast_ = contrast_factor(image, o.contrast_percentile, o.contrast_bins); });
+      start_response(0);
 
       float k = contrast_;
       for (std::size_t i = 1; i < plan.level_count(); ++i) {
