@@ -1,6 +1,7 @@
 #include "kazeslam/scalespace/detector.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -59,6 +60,34 @@ std::unique_ptr<ScaleSpaceBackend> make_backend(BackendKind kind, const OpenClOp
 
 const char* cpu_simd_target() { return cpu::simd_target(); }
 
+namespace {
+
+// A float image's values must lie in [0, 1], as 8- and 16-bit images are scaled to: the threshold and the
+// contrast factor are calibrated on that range, a float image of 8-bit values would give thousands of
+// keypoints of noise without a word, and values near the largest float overflow the derivatives to
+// infinities (the fuzz target found the cpu backend's histogram indexing past its end with them).
+void require_unit_range(const cv::Mat& image) {
+  const cv::Mat values = image.reshape(1);
+  cv::Point at;
+  if (!cv::checkRange(values, true, &at)) {
+    throw std::invalid_argument("the float image contains NaN or infinite values (the first at pixel (" +
+                                std::to_string(at.x / image.channels()) + ", " + std::to_string(at.y) + "))");
+  }
+  double low = 0.0, high = 0.0;
+  cv::Point low_at, high_at;
+  cv::minMaxLoc(values, &low, &high, &low_at, &high_at);
+  if (low < 0.0 || high > 1.0) {
+    const bool below = low < 0.0;
+    const cv::Point& where = below ? low_at : high_at;
+    std::ostringstream message;
+    message << "the float image has values outside [0, 1]: " << (below ? low : high) << " at pixel ("
+            << where.x / image.channels() << ", " << where.y << ") (scale it to [0, 1], by 1/255 for 8-bit values)";
+    throw std::invalid_argument(message.str());
+  }
+}
+
+}  // namespace
+
 void to_unit_float(const cv::Mat& image, cv::Mat1f& out) {
   if (image.empty()) throw std::invalid_argument("the image is empty");
   const int channels = image.channels();
@@ -75,13 +104,11 @@ void to_unit_float(const cv::Mat& image, cv::Mat1f& out) {
       throw std::invalid_argument("unsupported image depth " + std::to_string(image.depth()) +
                                   " (expected CV_8U, CV_16U or CV_32F)");
   }
+  if (image.depth() == CV_32F) require_unit_range(image);
   cv::Mat grey = image;
   if (channels == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   if (channels == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
   grey.convertTo(out, CV_32F, scale);
-  if (image.depth() == CV_32F && !cv::checkRange(out)) {
-    throw std::invalid_argument("the float image contains NaN or infinite values");
-  }
 }
 
 Detector::Detector(DetectorOptions options, BackendKind backend, int threads, const OpenClOptions& opencl)

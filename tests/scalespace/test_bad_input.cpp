@@ -23,8 +23,28 @@ TEST_P(BadInput, EmptyAndWrongTypesThrow) {
   EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(cv::Mat(10, 10, CV_8UC2)); }).find("channels"), std::string::npos);
   cv::Mat1f nan_image(20, 20, 0.5f);
   nan_image(3, 4) = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(nan_image); }).find("NaN"), std::string::npos);
+  const std::string nan_message = test::message_of<std::invalid_argument>([&] { detector.detect(nan_image); });
+  EXPECT_NE(nan_message.find("NaN"), std::string::npos);
+  EXPECT_NE(nan_message.find("pixel (4, 3)"), std::string::npos) << nan_message;
   EXPECT_NE(test::message_of<std::invalid_argument>([&] { detector.detect(cv::Mat1b(20, 20), cv::Mat1b(10, 10)); }).find("mask"), std::string::npos);
+}
+
+// Float images hold values in [0, 1], as 8- and 16-bit images are scaled to. Values near the largest float
+// overflowed the derivatives to infinities, with which the cpu backend's histogram indexed past its end
+// (tests/fuzz/corpus/detector/crash_huge_float_values); a float image of 8-bit values would detect noise.
+TEST_P(BadInput, FloatValuesOutsideTheUnitRangeAreRefusedNamingValueAndPixel) {
+  Detector detector({}, GetParam(), 1);
+  cv::Mat1f eight_bit(20, 20, 128.0f);
+  const std::string message = test::message_of<std::invalid_argument>([&] { detector.detect(eight_bit); });
+  EXPECT_NE(message.find("outside [0, 1]: 128 at pixel (0, 0)"), std::string::npos) << message;
+  cv::Mat3f colour(20, 20, cv::Vec3f(0.5f, 0.5f, 0.5f));
+  colour(7, 5) = cv::Vec3f(0.5f, -1e30f, 0.5f);
+  const std::string colour_message = test::message_of<std::invalid_argument>([&] { detector.detect(colour); });
+  EXPECT_NE(colour_message.find("-1e+30 at pixel (5, 7)"), std::string::npos) << colour_message;
+  cv::Mat1f bounds(20, 20, 0.0f);
+  bounds(cv::Rect(5, 5, 10, 10)) = 1.0f;
+  EXPECT_NO_THROW(detector.detect(bounds));
+  EXPECT_NO_THROW(detector.detect(cv::Mat3f(20, 20, cv::Vec3f(1.0f, 1.0f, 1.0f))));
 }
 
 TEST_P(BadInput, TinyImagesGiveNoKeypoints) {

@@ -32,7 +32,8 @@ class Detector {
 
   // Detects keypoints in a grey (CV_8U, CV_16U or CV_32F in [0,1]) or BGR image. Keypoints where a
   // non-empty CV_8U `mask` of the image's size is zero are dropped. Throws std::invalid_argument for an
-  // empty image, an unsupported type or a mask of the wrong size or type.
+  // empty image, an unsupported type, float values that are not finite or lie outside [0, 1] (naming the
+  // value and its pixel) or a mask of the wrong size or type.
   Keypoints detect(const cv::Mat& image, const cv::Mat& mask = cv::Mat());
 
   const DetectorOptions& options() const { return options_; }
@@ -62,8 +63,9 @@ class Detector {
   StageTimes times_;
 };
 
-// Converts a grey or BGR image of depth 8U, 16U or 32F to single-channel float in [0, 1].
-// Throws std::invalid_argument naming the type otherwise.
+// Converts a grey or BGR image of depth 8U, 16U or 32F (in [0, 1]) to single-channel float in [0, 1].
+// Throws std::invalid_argument naming the type otherwise, or the first float value that is not finite or
+// outside [0, 1] and its pixel.
 void to_unit_float(const cv::Mat& image, cv::Mat1f& out);
 
 }  // namespace kazeslam::scalespace
