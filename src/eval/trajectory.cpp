@@ -68,7 +68,9 @@ StampedPose parse_pose(std::string_view line) {
   pose.position = Eigen::Vector3d(values[1], values[2], values[3]);
   // Eigen's constructor takes w first; the file stores it last.
   pose.orientation = Eigen::Quaterniond(values[7], values[4], values[5], values[6]);
-  const double norm = pose.orientation.norm();
+  // The scaled norm: the plain one overflows to infinity for components beyond 1e154, and the division
+  // would then read a valid direction as the zero quaternion.
+  const double norm = pose.orientation.coeffs().stableNorm();
   if (norm < kMinQuaternionNorm) throw LineError("zero-norm quaternion");
   pose.orientation.coeffs() /= norm;
   return pose;

@@ -203,7 +203,7 @@ eval::Trajectory read_euroc_ground_truth(const fs::path& csv) {
     }
     pose.position = Eigen::Vector3d(values[0], values[1], values[2]);
     pose.orientation = Eigen::Quaterniond(values[3], values[4], values[5], values[6]);  // w first, as the file
-    const double norm = pose.orientation.norm();
+    const double norm = pose.orientation.coeffs().stableNorm();  // norm() overflows beyond 1e154
     if (norm < kMinQuaternionNorm) throw detail::LineError("zero-norm quaternion");
     pose.orientation.coeffs() /= norm;
     order.check(pose.stamp, line_number);

@@ -64,6 +64,17 @@ TEST_F(TrajectoryFiles, ReadsPosesSkippingCommentsAndBlankLines) {
               0.0, 1e-15);
 }
 
+// Found by tests/fuzz/fuzz_tum_trajectory.cpp: the plain norm of these overflowed, and the quaternions read
+// as zero.
+TEST_F(TrajectoryFiles, QuaternionsWithHugeComponentsNormaliseToTheirDirection) {
+  const Trajectory trajectory = read_tum_trajectory(write_file("huge.txt", "1 0 0 0 1e200 0 0 0\n2 0 0 0 0 0 -1e300 1e300\n"));
+  ASSERT_EQ(trajectory.size(), 2u);
+  EXPECT_EQ(trajectory[0].orientation.coeffs(), Eigen::Vector4d(1, 0, 0, 0));
+  EXPECT_NEAR(trajectory[1].orientation.angularDistance(
+                  Eigen::Quaterniond(Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitZ()))),
+              0.0, 1e-15);
+}
+
 TEST_F(TrajectoryFiles, CommentOnlyFileGivesAnEmptyTrajectory) {
   EXPECT_TRUE(read_tum_trajectory(write_file("empty.txt", "# nothing\n\n")).empty());
 }

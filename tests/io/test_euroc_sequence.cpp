@@ -50,6 +50,14 @@ TEST_F(EurocSequence, ReadsImagesCalibrationAndGroundTruth) {
   EXPECT_EQ(truth[1].orientation.coeffs(), Eigen::Vector4d(1, 0, 0, 0));
 }
 
+// The plain norm of such a quaternion overflowed, and it read as zero (as in TUM files, where the fuzz
+// target tests/fuzz/fuzz_tum_trajectory.cpp found it).
+TEST_F(EurocSequence, GroundTruthQuaternionsWithHugeComponentsNormaliseToTheirDirection) {
+  const eval::Trajectory truth = read_euroc_ground_truth(write_text("huge.csv", "#t\n1,0,0,0,0,1e200,0,0\n"));
+  ASSERT_EQ(truth.size(), 1u);
+  EXPECT_EQ(truth[0].orientation.coeffs(), Eigen::Vector4d(1, 0, 0, 0));
+}
+
 TEST_F(EurocSequence, GroundTruthIsOptionalAndMissingImagesAreListed) {
   const fs::path folder = write_euroc_folder("V1_01_easy", 2);
   fs::remove_all(folder / "mav0" / "state_groundtruth_estimate0");
