@@ -50,6 +50,12 @@ class YamlReader {
                                std::string(detail::trim(e.what())));
     }
     if (!storage_.isOpened()) throw std::runtime_error("cannot open calibration file " + path.string());
+    // FileStorage's operator[] asserts (a cv::Exception that names no file) on a document that is a
+    // list or a scalar (found by tests/fuzz/fuzz_calibration_yaml.cpp).
+    if (!storage_.root().isMap()) {
+      throw std::runtime_error("calibration file " + path.string() +
+                               " is not a map of keys (expected lines such as 'Camera.fx: 517.3')");
+    }
   }
 
   double real(std::string_view field, std::optional<double> fallback = std::nullopt) const {

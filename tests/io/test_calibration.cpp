@@ -170,6 +170,10 @@ TEST_F(CalibrationYaml, MissingOrUnparsableFileIsNamed) {
   const fs::path broken = write_text("broken.yaml", "%YAML:1.0\nCamera.fx: [1, 2\n");
   const std::string message = message_of([&] { read_calibration_yaml(broken); });
   EXPECT_NE(message.find("cannot parse calibration file " + broken.string()), std::string::npos) << message;
+  // A list at the top level made FileStorage assert, naming no file (found by the calibration fuzz target).
+  const fs::path list = write_text("list.yaml", "%YAML:1.0\n- 517.3\n- 516.5\n");
+  EXPECT_EQ(message_of([&] { read_calibration_yaml(list); }),
+            "calibration file " + list.string() + " is not a map of keys (expected lines such as 'Camera.fx: 517.3')");
 }
 
 }  // namespace
