@@ -9,7 +9,11 @@
 namespace kazeslam::io {
 
 cv::Mat read_image(const std::filesystem::path& path, int flags) {
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("image file not found: " + path.string());
+  std::error_code unreadable;
+  if (!std::filesystem::is_regular_file(path, unreadable)) {
+    throw std::runtime_error("image file not found: " + path.string() +
+                             (unreadable ? " (" + unreadable.message() + ")" : std::string()));
+  }
   cv::Mat image;
   try {
     image = cv::imread(path.string(), flags);

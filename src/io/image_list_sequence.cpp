@@ -1,4 +1,5 @@
 #include <stdexcept>
+#include <system_error>
 #include <utility>
 
 #include <opencv2/imgcodecs.hpp>
@@ -40,7 +41,10 @@ std::unique_ptr<Sequence> make_image_list_sequence(SequenceInfo info, std::vecto
   if (images.size() != info.stamps.size()) throw std::logic_error("one image per stamp expected");
   info.missing.clear();
   for (std::size_t i = 0; i < images.size(); ++i) {
-    if (!fs::is_regular_file(images[i])) info.missing.push_back({i, images[i]});
+    // A path the system cannot even look up (a name beyond its length limit) is as missing as an absent
+    // file; the throwing overload would report it without the sequence (found by the TUM list fuzz target).
+    std::error_code unreadable;
+    if (!fs::is_regular_file(images[i], unreadable)) info.missing.push_back({i, images[i]});
   }
   return std::make_unique<ImageListSequence>(std::move(info), std::move(images));
 }

@@ -117,6 +117,21 @@ TEST_F(TumSequence, MissingImagesAreListedAndFailOnlyWhenLoaded) {
   EXPECT_EQ(loaded.image.at<uchar>(0, 0), level_of(2));
 }
 
+// A file name beyond the system's limit made the look-up throw a bare filesystem error while the list was
+// opened (found by tests/fuzz/fuzz_tum_image_list.cpp); such a frame is missing like any other.
+TEST_F(TumSequence, ImagePathsTooLongToLookUpAreMissingFrames) {
+  const std::string long_name = std::string(300, 'x') + ".png";
+  const fs::path folder = dir_ / "rgbd_dataset_freiburg1_xyz";
+  write_text(folder.filename() / "rgb.txt", "1.0 rgb/" + long_name + "\n");
+  const auto sequence = open_tum_sequence(folder);
+  ASSERT_EQ(sequence->missing_frames().size(), 1u);
+  EXPECT_EQ(sequence->missing_frames()[0].path, folder / "rgb" / long_name);
+  const FrameLoad frame = sequence->try_load(0);
+  EXPECT_FALSE(frame);
+  EXPECT_NE(frame.error.find("image file not found: " + (folder / "rgb" / long_name).string()), std::string::npos)
+      << frame.error;
+}
+
 TEST_F(TumSequence, UndecodableImageFailsOnLoadWithItsName) {
   const fs::path folder = write_tum_folder("rgbd_dataset_freiburg1_xyz", 2);
   const fs::path broken = write_text(fs::path("rgbd_dataset_freiburg1_xyz") / "rgb" / (tum_stamp(0) + ".png"),
