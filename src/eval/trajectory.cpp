@@ -119,16 +119,31 @@ Trajectory read_tum_trajectory(const std::filesystem::path& path) {
 }
 
 void write_tum_trajectory(const std::filesystem::path& path, const Trajectory& trajectory) {
+  // The stamps as written, checked before the file is touched: two poses less than a microsecond apart
+  // would print as one stamp, a file that read_tum_trajectory refuses (found by the fuzz target
+  // tests/fuzz/fuzz_tum_trajectory.cpp).
+  std::vector<std::string> stamps;
+  stamps.reserve(trajectory.size());
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    std::ostringstream text;
+    text.imbue(std::locale::classic());
+    text << std::fixed << std::setprecision(6) << trajectory[i].stamp;
+    stamps.push_back(text.str());
+    if (i > 0 && !(parse_field(stamps[i], 0) > parse_field(stamps[i - 1], 0))) {
+      throw std::invalid_argument("trajectory for " + path.string() + ": poses " + std::to_string(i - 1) + " and " +
+                                  std::to_string(i) + " (stamps " + stamps[i - 1] + " and " + stamps[i] +
+                                  ") are not a microsecond apart, the precision of the TUM format's stamps");
+    }
+  }
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write trajectory file " + path.string());
   out.imbue(std::locale::classic());
-  out << "# timestamp tx ty tz qx qy qz qw\n";
-  for (const StampedPose& pose : trajectory) {
-    const Eigen::Vector3d& p = pose.position;
-    const Eigen::Quaterniond& q = pose.orientation;
-    out << std::fixed << std::setprecision(6) << pose.stamp << std::defaultfloat << std::setprecision(9) << ' '
-        << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w()
-        << '\n';
+  out << "# timestamp tx ty tz qx qy qz qw\n" << std::setprecision(9);
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const Eigen::Vector3d& p = trajectory[i].position;
+    const Eigen::Quaterniond& q = trajectory[i].orientation;
+    out << stamps[i] << ' ' << p.x() << ' ' << p.y() << ' ' << p.z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z()
+        << ' ' << q.w() << '\n';
   }
   out.flush();
   if (!out) throw std::runtime_error("error while writing trajectory file " + path.string());

@@ -67,7 +67,8 @@ TEST_F(TrajectoryFiles, ReadsPosesSkippingCommentsAndBlankLines) {
 // Found by tests/fuzz/fuzz_tum_trajectory.cpp: the plain norm of these overflowed, and the quaternions read
 // as zero.
 TEST_F(TrajectoryFiles, QuaternionsWithHugeComponentsNormaliseToTheirDirection) {
-  const Trajectory trajectory = read_tum_trajectory(write_file("huge.txt", "1 0 0 0 1e200 0 0 0\n2 0 0 0 0 0 -1e300 1e300\n"));
+  const Trajectory trajectory =
+      read_tum_trajectory(write_file("huge.txt", "1 0 0 0 1e200 0 0 0\n2 0 0 0 0 0 -1e300 1e300\n"));
   ASSERT_EQ(trajectory.size(), 2u);
   EXPECT_EQ(trajectory[0].orientation.coeffs(), Eigen::Vector4d(1, 0, 0, 0));
   EXPECT_NEAR(trajectory[1].orientation.angularDistance(
@@ -136,6 +137,28 @@ TEST_F(TrajectoryFiles, WriteThenReadIsExactToThePrintedPrecision) {
     }
     EXPECT_LT(read_back[k].orientation.angularDistance(trajectory[k].orientation), 1e-8) << k;
   }
+}
+
+// Stamps less than a microsecond apart printed as one stamp, a file the reader refuses (found by
+// tests/fuzz/fuzz_tum_trajectory.cpp): the writer refuses them first, and writes nothing.
+TEST_F(TrajectoryFiles, WriterRefusesStampsThatWouldPrintAsOne) {
+  Trajectory trajectory(3);
+  trajectory[0].stamp = 1.0;
+  trajectory[1].stamp = 1.0000001;
+  trajectory[2].stamp = 1.0000002;
+  const fs::path path = dir_ / "close.txt";
+  try {
+    write_tum_trajectory(path, trajectory);
+    ADD_FAILURE() << "written";
+  } catch (const std::invalid_argument& error) {
+    const std::string expected = "poses 0 and 1 (stamps 1.000000 and 1.000000) are not a microsecond apart";
+    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(fs::exists(path));
+  trajectory[1].stamp = 1.000001;
+  trajectory[2].stamp = 1.000002;
+  write_tum_trajectory(path, trajectory);
+  EXPECT_EQ(read_tum_trajectory(path).size(), 3u);
 }
 
 TEST(Trajectory, RealGroundTruthSurvivesAWriteReadCycleExactly) {

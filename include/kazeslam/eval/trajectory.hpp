@@ -27,7 +27,9 @@ using Trajectory = std::vector<StampedPose>;
 Trajectory read_tum_trajectory(const std::filesystem::path& path);
 
 // Writes the trajectory in the TUM format: stamps with 6 decimals (microseconds), positions and
-// quaternions with 9 significant digits. Throws std::runtime_error naming the file on a write error.
+// quaternions with 9 significant digits. Throws std::invalid_argument naming the poses, before writing
+// anything, when two stamps are less than a microsecond apart (they would print as one), and
+// std::runtime_error naming the file on a write error.
 void write_tum_trajectory(const std::filesystem::path& path, const Trajectory& trajectory);
 
 // The pose at `stamp`: positions interpolated linearly, orientations by slerp between the two poses
