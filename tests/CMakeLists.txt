@@ -6,6 +6,7 @@ function(kazeslam_test_executable name)
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
+    KAZESLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     KAZESLAM_SHARED_DIR="${KAZESLAM_SHARED_DIR}"
     KAZESLAM_OPENCV_SAMPLES_DIR="${KAZESLAM_OPENCV_SAMPLES_DIR}")
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main kazeslam_test_warnings)

@@ -3,6 +3,7 @@
 kazeslam_add_module(io
   SOURCES
     text_lines.cpp
+    yaml_entries.cpp
     calibration.cpp
     sequence.cpp
     image_list_sequence.cpp

@@ -9,10 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include <opencv2/core.hpp>
-
 #include "io/calibration_checks.hpp"
 #include "io/text_lines.hpp"
+#include "io/yaml_entries.hpp"
 
 namespace kazeslam::io {
 
@@ -34,57 +33,10 @@ constexpr std::string_view kKeyPrefix = "Camera.";
 
 std::string key_of(std::string_view field) { return std::string(kKeyPrefix).append(field); }
 
-class YamlReader {
- public:
-  explicit YamlReader(const std::filesystem::path& path) : path_(path) {
-    if (std::filesystem::is_directory(path)) {
-      throw std::runtime_error("calibration file " + path.string() + " is a directory, not a YAML file");
-    }
-    if (!std::filesystem::is_regular_file(path)) {
-      throw std::runtime_error("calibration file not found: " + path.string());
-    }
-    try {
-      storage_.open(path.string(), cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error("cannot parse calibration file " + path.string() + ": " +
-                               std::string(detail::trim(e.what())));
-    }
-    if (!storage_.isOpened()) throw std::runtime_error("cannot open calibration file " + path.string());
-    // FileStorage's operator[] asserts (a cv::Exception that names no file) on a document that is a
-    // list or a scalar (found by tests/fuzz/fuzz_calibration_yaml.cpp).
-    if (!storage_.root().isMap()) {
-      throw std::runtime_error("calibration file " + path.string() +
-                               " is not a map of keys (expected lines such as 'Camera.fx: 517.3')");
-    }
-  }
-
-  double real(std::string_view field, std::optional<double> fallback = std::nullopt) const {
-    const cv::FileNode node = storage_[key_of(field)];
-    if (node.empty()) {
-      if (fallback) return *fallback;
-      throw error(field, "missing key");
-    }
-    if (!node.isReal() && !node.isInt()) throw error(field, "not a number");
-    return node.real();
-  }
-
-  int integer(std::string_view field) const {
-    const double value = real(field);
-    // NaN fails every comparison, so it lands here too.
-    if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max())) {
-      throw error(field, "not an integer (got " + detail::format_number(value) + ")");
-    }
-    return static_cast<int>(value);
-  }
-
-  std::runtime_error error(std::string_view field, const std::string& problem) const {
-    return std::runtime_error(path_.string() + ": " + key_of(field) + ": " + problem);
-  }
-
- private:
-  std::filesystem::path path_;
-  cv::FileStorage storage_;
-};
+// The keys of ORB-SLAM's settings that hold a calibration, in the order of Calibration's fields.
+constexpr std::array<std::string_view, 12> kYamlKeys = {"Camera.fx", "Camera.fy",    "Camera.cx",    "Camera.cy",
+                                                        "Camera.k1", "Camera.k2",    "Camera.p1",    "Camera.p2",
+                                                        "Camera.k3", "Camera.width", "Camera.height", "Camera.fps"};
 
 // Reals keep a decimal point so that the file reads as ORB-SLAM's own, where every parameter is a float.
 std::string format_real(double value) {
@@ -148,21 +100,34 @@ Calibration calibration_preset(std::string_view name) {
 std::span<const std::string_view> calibration_preset_names() { return kPresetNames; }
 
 Calibration read_calibration_yaml(const std::filesystem::path& path) {
-  const YamlReader yaml(path);
+  if (std::filesystem::is_directory(path)) {
+    throw std::runtime_error("calibration file " + path.string() + " is a directory, not a YAML file");
+  }
+  const detail::YamlEntries yaml(path, kYamlKeys, "calibration file");
+  const auto real = [&](std::string_view field) { return yaml.number(key_of(field)); };
+  const auto integer = [&](std::string_view field) {
+    const double value = real(field);
+    if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max())) {
+      throw yaml.error(key_of(field), "not an integer (got " + detail::format_number(value) + ")");
+    }
+    return static_cast<int>(value);
+  };
   Calibration c;
-  c.fx = yaml.real("fx");
-  c.fy = yaml.real("fy");
-  c.cx = yaml.real("cx");
-  c.cy = yaml.real("cy");
-  c.k1 = yaml.real("k1");
-  c.k2 = yaml.real("k2");
-  c.p1 = yaml.real("p1");
-  c.p2 = yaml.real("p2");
-  c.k3 = yaml.real("k3", 0.0);
-  c.width = yaml.integer("width");
-  c.height = yaml.integer("height");
-  c.fps = yaml.real("fps");
-  if (const auto problem = detail::find_calibration_problem(c)) throw yaml.error(problem->field, problem->reason);
+  c.fx = real("fx");
+  c.fy = real("fy");
+  c.cx = real("cx");
+  c.cy = real("cy");
+  c.k1 = real("k1");
+  c.k2 = real("k2");
+  c.p1 = real("p1");
+  c.p2 = real("p2");
+  c.k3 = yaml.number(key_of("k3"), 0.0);
+  c.width = integer("width");
+  c.height = integer("height");
+  c.fps = real("fps");
+  if (const auto problem = detail::find_calibration_problem(c)) {
+    throw yaml.error(key_of(problem->field), problem->reason);
+  }
   return c;
 }
 
@@ -171,7 +136,7 @@ void write_calibration_yaml(const std::filesystem::path& path, const Calibration
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write calibration file " + path.string());
   out.imbue(std::locale::classic());
-  // cv::FileStorage refuses to write keys with a '.', so the file is written as text in ORB-SLAM's layout.
+  // Written as text in ORB-SLAM's layout: cv::FileStorage refuses to write keys with a '.'.
   out << "%YAML:1.0\n\n# Pinhole camera, distortion in OpenCV's order (k1, k2, p1, p2, k3)\n";
   const std::pair<std::string_view, double> reals[] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
                                                        {"k1", c.k1}, {"k2", c.k2}, {"p1", c.p1}, {"p2", c.p2},

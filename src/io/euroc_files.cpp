@@ -1,11 +1,7 @@
 // EuRoC's sensor.yaml and ground-truth CSV.
-#include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <map>
-#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -13,6 +9,7 @@
 
 #include "io/calibration_checks.hpp"
 #include "io/text_lines.hpp"
+#include "io/yaml_entries.hpp"
 #include "kazeslam/io/euroc.hpp"
 
 namespace kazeslam::io {
@@ -20,119 +17,6 @@ namespace kazeslam::io {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct YamlEntry {
-  std::string value;  // the text after "key:", a multi-line list joined into one line
-  std::size_t line = 0;
-};
-
-std::string_view without_comment(std::string_view line) { return line.substr(0, line.find('#')); }
-
-// The top-level `key: value` entries among `keys`. Nested entries (indented) and everything else are
-// skipped, which is what lets this read the matrices and tags that cv::FileStorage trips over.
-std::map<std::string, YamlEntry, std::less<>> read_top_level_entries(const fs::path& path,
-                                                                     std::span<const std::string_view> keys) {
-  if (!fs::is_regular_file(path)) throw std::runtime_error("file not found: " + path.string());
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path.string());
-  std::map<std::string, YamlEntry, std::less<>> entries;
-  std::string line;
-  std::size_t line_number = 0;
-  const auto where = [&](std::size_t at) { return path.string() + ":" + std::to_string(at) + ": "; };
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string_view content = without_comment(line);
-    const std::size_t colon = content.find(':');
-    if (content.empty() || content.front() == ' ' || content.front() == '\t' || colon == std::string_view::npos) {
-      continue;
-    }
-    const std::string key(detail::trim(content.substr(0, colon)));  // `line` is reused for a list's next lines
-    if (std::find(keys.begin(), keys.end(), key) == keys.end()) continue;
-    if (const auto previous = entries.find(key); previous != entries.end()) {
-      throw std::runtime_error(where(line_number) + key + " given twice (also on line " +
-                               std::to_string(previous->second.line) + ")");
-    }
-    YamlEntry entry{std::string(detail::trim(content.substr(colon + 1))), line_number};
-    if (entry.value.starts_with('[')) {
-      while (entry.value.find(']') == std::string::npos) {
-        if (!std::getline(in, line)) {
-          throw std::runtime_error(where(entry.line) + key + ": list not closed with ']'");
-        }
-        ++line_number;
-        entry.value.append(" ").append(detail::trim(without_comment(line)));
-      }
-    }
-    entries.emplace(key, std::move(entry));
-  }
-  if (in.bad()) throw std::runtime_error("error while reading " + path.string());
-  return entries;
-}
-
-class SensorYaml {
- public:
-  SensorYaml(const fs::path& path, std::span<const std::string_view> keys)
-      : path_(path), entries_(read_top_level_entries(path, keys)) {}
-
-  const YamlEntry* find(std::string_view key) const {
-    const auto it = entries_.find(key);
-    return it == entries_.end() ? nullptr : &it->second;
-  }
-
-  const YamlEntry& require(std::string_view key) const {
-    if (const YamlEntry* entry = find(key)) return *entry;
-    throw std::runtime_error(path_.string() + ": missing key " + std::string(key));
-  }
-
-  std::runtime_error error(std::string_view key, const std::string& problem) const {
-    const YamlEntry* entry = find(key);
-    const std::string line = entry ? ":" + std::to_string(entry->line) : "";
-    return std::runtime_error(path_.string() + line + ": " + std::string(key) + ": " + problem);
-  }
-
-  // `[a, b, ...]` with `min_count` to `max_count` numbers.
-  std::vector<double> numbers(std::string_view key, std::size_t min_count, std::size_t max_count,
-                              std::string_view meaning) const {
-    const std::string& value = require(key).value;
-    const auto expected = [&] {
-      return "expected " + std::to_string(min_count) +
-             (max_count > min_count ? " or " + std::to_string(max_count) : std::string()) + " numbers " +
-             std::string(meaning) + ", found ";
-    };
-    if (!value.starts_with('[') || !value.ends_with(']')) throw error(key, expected() + "'" + value + "'");
-    std::vector<double> result;
-    try {
-      for (std::string_view field : detail::split_commas(std::string_view(value).substr(1, value.size() - 2))) {
-        result.push_back(detail::parse_number(field, key));
-      }
-    } catch (const detail::LineError& e) {
-      throw error(key, e.what());
-    }
-    if (result.size() < min_count || result.size() > max_count) {
-      throw error(key, expected() + std::to_string(result.size()));
-    }
-    return result;
-  }
-
-  double number(std::string_view key) const {
-    try {
-      return detail::parse_number(require(key).value, key);
-    } catch (const detail::LineError& e) {
-      throw error(key, e.what());
-    }
-  }
-
-  // A word that must be one of `accepted` when the key is present.
-  void check_word(std::string_view key, std::span<const std::string_view> accepted) const {
-    const YamlEntry* entry = find(key);
-    if (!entry) return;
-    if (std::find(accepted.begin(), accepted.end(), entry->value) != accepted.end()) return;
-    throw error(key, "'" + entry->value + "' is not supported (only " + std::string(accepted.front()) + ")");
-  }
-
- private:
-  fs::path path_;
-  std::map<std::string, YamlEntry, std::less<>> entries_;
-};
 
 // The sensor.yaml key that holds each Calibration member.
 std::string_view key_of_field(std::string_view field) {
@@ -154,7 +38,7 @@ constexpr double kMinQuaternionNorm = 1e-9;  // below it a quaternion has no dir
 }  // namespace
 
 Calibration read_euroc_camera(const fs::path& sensor_yaml) {
-  const SensorYaml yaml(sensor_yaml, kSensorKeys);
+  const detail::YamlEntries yaml(sensor_yaml, kSensorKeys, "file");
   yaml.check_word("camera_model", kCameraModels);
   yaml.check_word("distortion_model", kDistortionModels);
   const std::vector<double> intrinsics = yaml.numbers("intrinsics", 4, 4, "[fu, fv, cu, cv]");

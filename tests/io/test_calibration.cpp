@@ -131,7 +131,7 @@ struct BadYaml {
   const char* name;
   const char* replace;  // a line of the valid file ...
   const char* with;     // ... and what stands there instead
-  const char* message;  // part of the expected message, after "FILE: "
+  const char* message;  // part of the expected message, after "FILE"
 };
 
 class CalibrationYamlErrors : public SequenceFiles, public ::testing::WithParamInterface<BadYaml> {};
@@ -147,33 +147,48 @@ TEST_P(CalibrationYamlErrors, NameFileAndKey) {
   content.replace(at, std::string(bad.replace).size(), bad.with);
   const fs::path path = write_text("bad.yaml", content);
   const std::string message = message_of([&] { read_calibration_yaml(path); });
-  EXPECT_NE(message.find(path.string() + ": " + bad.message), std::string::npos) << message;
+  EXPECT_NE(message.find(path.string() + bad.message), std::string::npos) << message;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, CalibrationYamlErrors,
-    ::testing::Values(BadYaml{"MissingKey", "Camera.fy: 516.469215\n", "", "Camera.fy: missing key"},
-                      BadYaml{"NotANumber", "Camera.cx: 318.64304", "Camera.cx: left", "Camera.cx: not a number"},
-                      BadYaml{"NaN", "Camera.cy: 255.313989", "Camera.cy: .nan", "Camera.cy: is not finite"},
+    ::testing::Values(BadYaml{"MissingKey", "Camera.fy: 516.469215\n", "", ": missing key Camera.fy"},
+                      BadYaml{"NotANumber", "Camera.cx: 318.64304", "Camera.cx: left",
+                              ":6: Camera.cx: not a number: 'left' (Camera.cx)"},
+                      BadYaml{"NaN", "Camera.cy: 255.313989", "Camera.cy: nan",
+                              ":7: Camera.cy: non-finite value: 'nan' (Camera.cy)"},
                       BadYaml{"ZeroFocalLength", "Camera.fx: 517.306408", "Camera.fx: 0",
-                              "Camera.fx: must be positive (got 0)"},
+                              ":4: Camera.fx: must be positive (got 0)"},
                       BadYaml{"NegativeWidth", "Camera.width: 640", "Camera.width: -640",
-                              "Camera.width: must be positive (got -640)"},
+                              ":13: Camera.width: must be positive (got -640)"},
                       BadYaml{"FractionalHeight", "Camera.height: 480", "Camera.height: 480.5",
-                              "Camera.height: not an integer (got 480.5)"},
-                      BadYaml{"MissingFps", "Camera.fps: 30.0\n", "", "Camera.fps: missing key"}),
+                              ":14: Camera.height: not an integer (got 480.5)"},
+                      BadYaml{"GivenTwice", "Camera.fps: 30.0", "Camera.fps: 30.0\nCamera.fps: 25.0",
+                              ":16: Camera.fps given twice (also on line 15)"},
+                      BadYaml{"MissingFps", "Camera.fps: 30.0\n", "", ": missing key Camera.fps"}),
     [](const auto& test_case) { return std::string(test_case.param.name); });
 
-TEST_F(CalibrationYaml, MissingOrUnparsableFileIsNamed) {
+TEST_F(CalibrationYaml, MissingOrMalformedFileIsNamed) {
   const fs::path missing = dir_ / "missing.yaml";
   EXPECT_EQ(message_of([&] { read_calibration_yaml(missing); }), "calibration file not found: " + missing.string());
+  EXPECT_EQ(message_of([&] { read_calibration_yaml(dir_); }),
+            "calibration file " + dir_.string() + " is a directory, not a YAML file");
   const fs::path broken = write_text("broken.yaml", "%YAML:1.0\nCamera.fx: [1, 2\n");
-  const std::string message = message_of([&] { read_calibration_yaml(broken); });
-  EXPECT_NE(message.find("cannot parse calibration file " + broken.string()), std::string::npos) << message;
-  // A list at the top level made FileStorage assert, naming no file (found by the calibration fuzz target).
+  EXPECT_EQ(message_of([&] { read_calibration_yaml(broken); }),
+            broken.string() + ":2: Camera.fx: list not closed with ']'");
+  // A list at the top level made OpenCV's FileStorage assert, naming no file (found by the calibration fuzz
+  // target); it holds no keys.
   const fs::path list = write_text("list.yaml", "%YAML:1.0\n- 517.3\n- 516.5\n");
-  EXPECT_EQ(message_of([&] { read_calibration_yaml(list); }),
-            "calibration file " + list.string() + " is not a map of keys (expected lines such as 'Camera.fx: 517.3')");
+  EXPECT_EQ(message_of([&] { read_calibration_yaml(list); }), list.string() + ": missing key Camera.fx");
+}
+
+// OpenCV's FileStorage, which read these files until 2026-12-23, looped for minutes on this 479-byte file
+// (found by the calibration fuzz target; tests/fuzz/corpus/calibration_yaml/regression_filestorage_hang).
+TEST_F(CalibrationYaml, AFileThatHungOpenCvsParserIsRefusedAtOnce) {
+  const fs::path corpus =
+      fs::path(KAZESLAM_SOURCE_DIR) / "tests/fuzz/corpus/calibration_yaml/regression_filestorage_hang";
+  const std::string message = message_of([&] { read_calibration_yaml(corpus); });
+  EXPECT_EQ(message, corpus.string() + ": missing key Camera.fx");
 }
 
 }  // namespace

@@ -41,11 +41,12 @@ void validate(const Calibration& calibration, std::string_view context);
 Calibration calibration_preset(std::string_view name);
 std::span<const std::string_view> calibration_preset_names();
 
-// Reads the ORB-SLAM layout with cv::FileStorage (the leading "%YAML:1.0" included): Camera.fx, .fy, .cx,
-// .cy, .k1, .k2, .p1, .p2, .width, .height, .fps are required; Camera.k3 defaults to 0 because ORB-SLAM's
-// files for four-coefficient cameras (EuRoC.yaml) leave it out; other keys are ignored. Throws
-// std::runtime_error naming the file and the key when the file is missing or unparsable, a key is missing,
-// a value is not a number, not finite, not an integer where one is needed, or fails validate().
+// Reads the ORB-SLAM layout, top-level `key: value` lines (a leading "%YAML:1.0", comments and every other
+// key are skipped): Camera.fx, .fy, .cx, .cy, .k1, .k2, .p1, .p2, .width, .height, .fps are required;
+// Camera.k3 defaults to 0 because ORB-SLAM's files for four-coefficient cameras (EuRoC.yaml) leave it out.
+// Throws std::runtime_error naming the file, and the line and key where there is one, when the file is
+// missing, a key is missing or given twice, a value is not a finite number, not an integer where one is
+// needed, or fails validate().
 Calibration read_calibration_yaml(const std::filesystem::path& path);
 
 // Writes the layout read_calibration_yaml() reads, with every value in its shortest exact decimal form.
