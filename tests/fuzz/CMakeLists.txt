@@ -8,7 +8,8 @@ set(fuzz_targets
   calibration_yaml=kazeslam::io
   euroc_ground_truth=kazeslam::io
   euroc_sensor_yaml=kazeslam::io
-  tum_image_list=kazeslam::io
+  image_lists=kazeslam::io
+  homography=kazeslam::eval
   detector=kazeslam::scalespace)
 
 foreach(entry ${fuzz_targets})

@@ -118,7 +118,7 @@ TEST_F(TumSequence, MissingImagesAreListedAndFailOnlyWhenLoaded) {
 }
 
 // A file name beyond the system's limit made the look-up throw a bare filesystem error while the list was
-// opened (found by tests/fuzz/fuzz_tum_image_list.cpp); such a frame is missing like any other.
+// opened (found by tests/fuzz/fuzz_image_lists.cpp); such a frame is missing like any other.
 TEST_F(TumSequence, ImagePathsTooLongToLookUpAreMissingFrames) {
   const std::string long_name = std::string(300, 'x') + ".png";
   const fs::path folder = dir_ / "rgbd_dataset_freiburg1_xyz";
