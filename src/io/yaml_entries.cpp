@@ -95,7 +95,9 @@ std::vector<double> YamlEntries::numbers(std::string_view key, std::size_t min_c
   } catch (const LineError& e) {
     throw error(key, e.what());
   }
-  if (result.size() < min_count || result.size() > max_count) throw error(key, expected() + std::to_string(result.size()));
+  if (result.size() < min_count || result.size() > max_count) {
+    throw error(key, expected() + std::to_string(result.size()));
+  }
   return result;
 }
 

@@ -8,15 +8,14 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace kazeslam;
-  const auto input = fuzz::write_scratch_file("camera.yaml", {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_result_or_clear_error(
-      [&] { return io::read_calibration_yaml(input); },
-      [&](const io::Calibration& calibration) {
-        fuzz::check_calibration(calibration, input.string());
-        const auto copy = fuzz::scratch_directory() / "written.yaml";
-        io::write_calibration_yaml(copy, calibration);
-        if (!(io::read_calibration_yaml(copy) == calibration)) fuzz::fail("the written copy reads back differently");
-      },
-      input.filename().string());
+  fuzz::read_as_file("camera.yaml", data, size, io::read_calibration_yaml,
+                     [](const io::Calibration& calibration, const std::filesystem::path& path) {
+                       fuzz::check_calibration(calibration, path.string());
+                       const auto copy = fuzz::scratch_directory() / "written.yaml";
+                       io::write_calibration_yaml(copy, calibration);
+                       if (!(io::read_calibration_yaml(copy) == calibration)) {
+                         fuzz::fail("the written copy reads back differently");
+                       }
+                     });
   return 0;
 }

@@ -10,10 +10,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace kazeslam;
-  const auto input = fuzz::write_scratch_file("data.csv", {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_result_or_clear_error(
-      [&] { return io::read_euroc_ground_truth(input); },
-      [&](const eval::Trajectory& trajectory) { fuzz::check_trajectory(trajectory, input.string()); },
-      input.filename().string());
+  fuzz::read_as_file("data.csv", data, size, io::read_euroc_ground_truth,
+                     [](const eval::Trajectory& trajectory, const std::filesystem::path& path) {
+                       fuzz::check_trajectory(trajectory, path.string());
+                     });
   return 0;
 }

@@ -10,10 +10,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace kazeslam;
-  const auto input = fuzz::write_scratch_file("sensor.yaml", {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_result_or_clear_error(
-      [&] { return io::read_euroc_camera(input); },
-      [&](const io::Calibration& calibration) { fuzz::check_calibration(calibration, input.string()); },
-      input.filename().string());
+  fuzz::read_as_file("sensor.yaml", data, size, io::read_euroc_camera,
+                     [](const io::Calibration& calibration, const std::filesystem::path& path) {
+                       fuzz::check_calibration(calibration, path.string());
+                     });
   return 0;
 }

@@ -11,15 +11,12 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace kazeslam;
-  const auto input = fuzz::write_scratch_file("H1to2p", {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_result_or_clear_error(
-      [&] { return eval::read_homography(input); },
-      [&](const cv::Matx33d& homography) {
-        if (!cv::checkRange(homography)) fuzz::fail("read a homography that is not finite");
-        cv::Vec3d singular_values;
-        cv::SVD::compute(homography, singular_values, cv::SVD::NO_UV);
-        if (!(singular_values[2] > 0.0)) fuzz::fail("read a singular homography");
-      },
-      input.filename().string());
+  fuzz::read_as_file("H1to2p", data, size, eval::read_homography,
+                     [](const cv::Matx33d& homography, const std::filesystem::path&) {
+                       if (!cv::checkRange(homography)) fuzz::fail("read a homography that is not finite");
+                       cv::Vec3d singular_values;
+                       cv::SVD::compute(homography, singular_values, cv::SVD::NO_UV);
+                       if (!(singular_values[2] > 0.0)) fuzz::fail("read a singular homography");
+                     });
   return 0;
 }

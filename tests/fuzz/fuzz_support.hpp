@@ -72,6 +72,15 @@ void expect_result_or_clear_error(Read&& read, Check&& check, const std::string&
   }
 }
 
+// The input written as the scratch file `name` and read by `read(path)`, held to
+// expect_result_or_clear_error with `check(result, path)`: the error must name that file.
+template <typename Read, typename Check>
+void read_as_file(std::string_view name, const std::uint8_t* data, std::size_t size, Read&& read, Check&& check) {
+  const std::filesystem::path path = write_scratch_file(name, {reinterpret_cast<const char*>(data), size});
+  expect_result_or_clear_error([&] { return read(path); }, [&](const auto& result) { check(result, path); },
+                               path.filename().string());
+}
+
 // The input read front to back as small parameters, then the rest as bytes; past its end every
 // parameter reads as 0, so that any input is a valid case.
 class InputBytes {

@@ -34,30 +34,29 @@ void check_written_copy(const eval::Trajectory& original, const eval::Trajectory
   }
 }
 
+// What a read trajectory must be, and that it writes and reads back as itself.
+void check_read_trajectory(const eval::Trajectory& trajectory, const std::filesystem::path& path) {
+  check_trajectory(trajectory, path.string());
+  const auto copy = scratch_directory() / "written.txt";
+  try {
+    eval::write_tum_trajectory(copy, trajectory);
+  } catch (const std::invalid_argument& error) {
+    // The one trajectory the reader accepts and the format cannot hold: stamps under 1 us apart.
+    if (std::string_view(error.what()).find("not a microsecond apart") == std::string_view::npos) {
+      fail(std::string("the writer refused a trajectory the reader accepted: ") + error.what());
+    }
+    return;
+  }
+  const eval::Trajectory read_back = eval::read_tum_trajectory(copy);
+  check_trajectory(read_back, copy.string());
+  check_written_copy(trajectory, read_back);
+}
+
 }  // namespace
 }  // namespace kazeslam::fuzz
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace kazeslam;
-  const auto input = fuzz::write_scratch_file("groundtruth.txt", {reinterpret_cast<const char*>(data), size});
-  fuzz::expect_result_or_clear_error(
-      [&] { return eval::read_tum_trajectory(input); },
-      [&](const eval::Trajectory& trajectory) {
-        fuzz::check_trajectory(trajectory, input.string());
-        const auto copy = fuzz::scratch_directory() / "written.txt";
-        try {
-          eval::write_tum_trajectory(copy, trajectory);
-        } catch (const std::invalid_argument& error) {
-          // The one trajectory the reader accepts and the format cannot hold: stamps under 1 us apart.
-          if (std::string_view(error.what()).find("not a microsecond apart") == std::string_view::npos) {
-            fuzz::fail(std::string("the writer refused a trajectory the reader accepted: ") + error.what());
-          }
-          return;
-        }
-        const eval::Trajectory read_back = eval::read_tum_trajectory(copy);
-        fuzz::check_trajectory(read_back, copy.string());
-        fuzz::check_written_copy(trajectory, read_back);
-      },
-      input.filename().string());
+  fuzz::read_as_file("groundtruth.txt", data, size, eval::read_tum_trajectory, fuzz::check_read_trajectory);
   return 0;
 }
