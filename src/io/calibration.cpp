@@ -76,6 +76,12 @@ std::optional<CalibrationProblem> find_calibration_problem(const Calibration& c)
   return std::nullopt;
 }
 
+std::optional<int> whole_number(double value) {
+  // NaN fails every comparison, so it lands here too.
+  if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max())) return std::nullopt;
+  return static_cast<int>(value);
+}
+
 }  // namespace detail
 
 cv::Matx33d Calibration::camera_matrix() const { return {fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0}; }
@@ -107,10 +113,9 @@ Calibration read_calibration_yaml(const std::filesystem::path& path) {
   const auto real = [&](std::string_view field) { return yaml.number(key_of(field)); };
   const auto integer = [&](std::string_view field) {
     const double value = real(field);
-    if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max())) {
-      throw yaml.error(key_of(field), "not an integer (got " + detail::format_number(value) + ")");
-    }
-    return static_cast<int>(value);
+    const std::optional<int> whole = detail::whole_number(value);
+    if (!whole) throw yaml.error(key_of(field), "not an integer (got " + detail::format_number(value) + ")");
+    return *whole;
   };
   Calibration c;
   c.fx = real("fx");

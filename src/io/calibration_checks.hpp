@@ -17,4 +17,8 @@ struct CalibrationProblem {
 // The first field that no camera can have, in declaration order; nothing when all are usable.
 std::optional<CalibrationProblem> find_calibration_problem(const Calibration& calibration);
 
+// `value` as an int when it is a whole number within int's range; nothing for fractions, NaN and
+// values beyond the range (an image size read as a number).
+std::optional<int> whole_number(double value);
+
 }  // namespace kazeslam::io::detail

@@ -1,7 +1,6 @@
 // EuRoC's sensor.yaml and ground-truth CSV.
 #include <array>
-#include <cmath>
-#include <limits>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -55,11 +54,12 @@ Calibration read_euroc_camera(const fs::path& sensor_yaml) {
   c.p2 = distortion[3];
   c.k3 = distortion.size() > 4 ? distortion[4] : 0.0;
   const auto pixels = [&](double value, std::string_view field) {
-    if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max())) {
+    const std::optional<int> whole = detail::whole_number(value);
+    if (!whole) {
       throw yaml.error("resolution",
                        std::string(field) + " is not an integer (got " + detail::format_number(value) + ")");
     }
-    return static_cast<int>(value);
+    return *whole;
   };
   c.width = pixels(resolution[0], "width");
   c.height = pixels(resolution[1], "height");
