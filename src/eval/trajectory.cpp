@@ -124,16 +124,19 @@ void write_tum_trajectory(const std::filesystem::path& path, const Trajectory& t
   // tests/fuzz/fuzz_tum_trajectory.cpp).
   std::vector<std::string> stamps;
   stamps.reserve(trajectory.size());
+  double previous_read = 0.0;  // what the reader makes of the previous stamp's text
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     std::ostringstream text;
     text.imbue(std::locale::classic());
     text << std::fixed << std::setprecision(6) << trajectory[i].stamp;
     stamps.push_back(text.str());
-    if (i > 0 && !(parse_field(stamps[i], 0) > parse_field(stamps[i - 1], 0))) {
+    const double read = parse_field(stamps[i], 0);
+    if (i > 0 && !(read > previous_read)) {
       throw std::invalid_argument("trajectory for " + path.string() + ": poses " + std::to_string(i - 1) + " and " +
                                   std::to_string(i) + " (stamps " + stamps[i - 1] + " and " + stamps[i] +
                                   ") are not a microsecond apart, the precision of the TUM format's stamps");
     }
+    previous_read = read;
   }
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write trajectory file " + path.string());
