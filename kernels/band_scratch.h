@@ -35,11 +35,10 @@ BAND_SCRATCH_FUNCTION int fed_smoothed_first_row(int steps) {
 BAND_SCRATCH_FUNCTION int fed_vertical_row(int steps) { return fed_smoothed_first_row(steps) + 3; }
 BAND_SCRATCH_FUNCTION int fed_scratch_rows(int steps) { return fed_vertical_row(steps) + 1; }
 
-// hessian_in_bands, derivative radius s: rings of 2 s + 1 rows of Lx, then of Ly, then the response row
-// above the band and the one below it.
-BAND_SCRATCH_FUNCTION int hessian_derivative_rows(int s) { return 2 * s + 1; }
-BAND_SCRATCH_FUNCTION int hessian_above_row(int s) { return 2 * hessian_derivative_rows(s); }
-BAND_SCRATCH_FUNCTION int hessian_scratch_rows(int s) { return hessian_above_row(s) + 2; }
+// hessian_in_bands: the vertical passes of Lxx, Lyy and Lxy of one row, then the response row above the
+// band and the one below it.
+BAND_SCRATCH_FUNCTION int hessian_above_row(void) { return 3; }
+BAND_SCRATCH_FUNCTION int hessian_scratch_rows(void) { return hessian_above_row() + 2; }
 
 #ifndef BAND_SCRATCH_IN_OPENCL_C
 }  // namespace kazeslam::scalespace::opencl

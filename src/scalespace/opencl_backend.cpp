@@ -277,7 +277,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
           hessian_in_bands(make(program, "hessian_in_bands")),
           gradient_magnitude_in_bands(make(program, "gradient_magnitude_in_bands")),
           magnitude_histogram_in_bands(make(program, "magnitude_histogram_in_bands")),
-          hessian_first_derivatives(make(program, "hessian_first_derivatives")),
+          hessian_vertical(make(program, "hessian_vertical")),
           hessian_determinant(make(program, "hessian_determinant")),
           find_candidates(make(program, "find_candidates")) {}
 
@@ -291,7 +291,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
         fed_steps_in_tiles, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands,
-        gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_first_derivatives, hessian_determinant,
+        gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_vertical, hessian_determinant,
         find_candidates;
   };
 
@@ -326,9 +326,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
     const std::vector<float> base = stages::gaussian_kernel(plan.base_kernel_size, plan.options.sigma0);
     const std::vector<float> unit = stages::gaussian_kernel(5, 1.0f);
-    // One margin for every image: the farthest reach of a Gaussian, Scharr or Hessian tap.
+    // One margin for every image: the farthest reach of a Gaussian, Scharr or Hessian tap (the second
+    // derivatives' horizontal taps reach twice the radius).
     int reach = static_cast<int>(std::max(base.size(), unit.size()) / 2);
-    for (const LevelGeometry& g : plan.levels) reach = std::max(reach, g.derivative_radius);
+    for (const LevelGeometry& g : plan.levels) reach = std::max(reach, 2 * g.derivative_radius);
     const ImageLayout full(plan.width, plan.height, reach, vector_width_);
 
     std::size_t total_bytes = 0;
@@ -355,7 +356,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
       tmp_ = buffer(full.bytes(), "filter rows");
       fed_scratch_ = buffer(full.bytes(), "FED step image");
       conductivity_ = buffer(full.bytes(), "conductivity");
-      derivatives_ = buffer(2 * full.bytes(), "Hessian first derivatives");
+      hessian_vertical_ = buffer(3 * full.bytes(), "Hessian vertical passes");
       contrast_smoothed_ = buffer(full.bytes(), "contrast image");
     }
     magnitude_ = buffer(full.bytes(), "gradient magnitude");
@@ -379,7 +380,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     std::vector<cl_int2> area_table;
     cl_uint candidate_total = 0;
     const auto compute_units = static_cast<int>(device_->device().compute_units);
-    std::size_t hessian_ring_floats = 1;
+    std::size_t hessian_row_floats = 1;
     for (std::size_t i = 0; i < plan.level_count(); ++i) {
       const LevelGeometry& g = plan.levels[i];
       DeviceLevel& d = device_levels_[i];
@@ -388,11 +389,10 @@ class OpenClBackend final : public ScaleSpaceBackend {
       if (i > 0) d.evolved = buffer(d.layout.bytes(), "evolved image");
       d.response = buffer(d.layout.bytes(), "response");
       if (in_bands_) {
-        // Next to each neighbour a band computes s derivative rows beyond its own, each about half the
-        // work of a response row, and one response row.
-        d.hessian_bands = band_count(g.height, 0.5 * g.derivative_radius + 1, compute_units);
-        const auto ring_rows = static_cast<std::size_t>(opencl::hessian_scratch_rows(g.derivative_radius));
-        hessian_ring_floats = std::max(hessian_ring_floats, static_cast<std::size_t>(d.hessian_bands) * ring_rows *
+        // Next to each neighbour a band computes one response row beyond its own.
+        d.hessian_bands = band_count(g.height, 1, compute_units);
+        const auto scratch_rows = static_cast<std::size_t>(opencl::hessian_scratch_rows());
+        hessian_row_floats = std::max(hessian_row_floats, static_cast<std::size_t>(d.hessian_bands) * scratch_rows *
                                                                 static_cast<std::size_t>(d.layout.pitch));
       }
       // Strict 3x3 maxima are never 8-neighbours, so at most one per 2x2 block of the interior.
@@ -428,7 +428,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     }
     if (in_bands_) {
       fed_rings_ = buffer(sizeof(float) * ring_floats, "FED rings");
-      hessian_rings_ = buffer(sizeof(float) * hessian_ring_floats, "Hessian derivative rings");
+      hessian_rows_ = buffer(sizeof(float) * hessian_row_floats, "Hessian rows of the bands");
     }
     half_taus_ = half_taus.empty() ? opencl::Buffer() : upload_new(half_taus, "FED step sizes");
 
@@ -737,21 +737,22 @@ class OpenClBackend final : public ScaleSpaceBackend {
     const auto first = static_cast<cl_int>(d.candidate_first);
     if (in_bands_) {
       run_bands(hessian_stage,
-                with_args(kernels_.hessian_in_bands, d.smoothed, d.response, hessian_rings_, d.layout.arg(), s, edge,
+                with_args(kernels_.hessian_in_bands, d.smoothed, d.response, hessian_rows_, d.layout.arg(), s, edge,
                           centre, scale, d.hessian_bands, border, plan.options.threshold, counters_, level,
                           candidates_, first, d.candidate_capacity),
                 d.hessian_bands);
       return;
     }
     run_rows(hessian_stage,
-             with_args(kernels_.hessian_first_derivatives, d.smoothed, derivatives_, d.layout.arg(), s, edge, centre),
+             with_args(kernels_.hessian_vertical, d.smoothed, hessian_vertical_, d.layout.arg(), s, edge, centre),
              d.layout);
-    // Lx and Ly lie one above the other: one image of twice the height for the margins.
-    ImageLayout both = d.layout;
-    both.height *= 2;
-    extend(derivatives_, both, kBorderReflect101, s, hessian_stage);
+    // The three vertical passes lie one above the other: one image of three times the height for the margins.
+    ImageLayout all_three = d.layout;
+    all_three.height *= 3;
+    extend(hessian_vertical_, all_three, kBorderReflect101, 2 * s, hessian_stage);
     run_rows(hessian_stage,
-             with_args(kernels_.hessian_determinant, derivatives_, d.response, d.layout.arg(), s, edge, centre, scale),
+             with_args(kernels_.hessian_determinant, hessian_vertical_, d.response, d.layout.arg(), s, edge, centre,
+                       scale),
              d.layout);
     const int inner_width = g.width - 2 * g.border;
     const int inner_height = g.height - 2 * g.border;
@@ -890,11 +891,11 @@ class OpenClBackend final : public ScaleSpaceBackend {
   opencl::Buffer base_weights_, unit_weights_;
   cl_int base_radius_ = 0;
   cl_int unit_radius_ = 0;
-  opencl::Buffer input_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, derivatives_, contrast_smoothed_,
+  opencl::Buffer input_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, hessian_vertical_, contrast_smoothed_,
       magnitude_;
   opencl::Buffer column_max_, max_bits_, partial_histograms_, histogram_, contrast_buffer_;
   cl_int histogram_groups_ = 1;
-  opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_, hessian_rings_;
+  opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_, hessian_rows_;
   std::vector<DeviceLevel> device_levels_;
   std::vector<TimedEvent> events_;
 
