@@ -47,14 +47,19 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // loop, and a 30% slower filter 0.94-1.17x in 23: in a phase of the host the product took 1.5 times
   // its usual time while the filter did not, which puts the unslowed ratio up to 1.52x and a 50%
   // slowdown up to 1.01x. No floor separates 30% or 50% there with a margin; the floor leaves 12% below
-  // the smallest ratio and catches a 4x slowdown (at most 1.52 / 4 = 0.38x).
+  // the smallest ratio and catches a 4x slowdown (at most 1.52 / 4 = 0.38x). AuthenticAMD AVX3 25/17
+  // (2026-12-24): 1.26-1.29x in 44 runs, 4 of them beside a busy loop, both sides steady (0.72-0.74
+  // against 0.93-0.94 ms); a 30% slower filter 0.99x in 10; the floor leaves 11% below and 13% above.
   // On one thread, as the matrix product: the covariance update's parallel loops would add the TBB
   // workers' hand-offs to the CPU time (1.03-1.08x measured with two threads), a cost of the schedule
   // rather than of the filter's code.
   tbb::task_arena one_thread(1);
   test::expect_ratio_at_least_floor(
       {"1-point RANSAC filter frame, 50 inverse-depth features, 1 thread, vs fixed 208x208 matrix product",
-       {{"GenuineIntel AVX3 6/106", 1.0, 3.0}, {"GenuineIntel AVX3", 1.12}, {"AuthenticAMD AVX2", 0.98, 0.5}},
+       {{"GenuineIntel AVX3 6/106", 1.0, 3.0},
+        {"GenuineIntel AVX3", 1.12},
+        {"AuthenticAMD AVX2", 0.98, 0.5},
+        {"AuthenticAMD AVX3 25/17", 1.12, 0.3}},
        201},
       [&] { one_thread.execute([&] { test::predict_and_ransac_update(world, camera, ++frame, random); }); },
       [&] { product.run(); });
