@@ -36,11 +36,46 @@ __kernel void gaussian_rows(__global const float* src, __global float* dst, layo
 }
 
 // Row y of the Gaussian of src into `out` (pixel 0 of a row), through `vertical`, a row with margins
-// for the vertical pass, which stays in the core's cache instead of making an image.
+// for the vertical pass, which stays in the core's cache instead of making an image; the sums in
+// vertical_taps' and horizontal_taps' order.
+//
+// gaussian_row_of is for a radius the compiler knows (gaussian_row's switch), so that both passes'
+// tap loops unroll: the vertical pass takes the source rows' addresses once per row and keeps each
+// vector's sum in a register, 2 radius + 1 loads and one store per vector (PoCL 3.1 left the loops
+// rolled without the pragma, each tap a dependent multiply-add in a loop of its own).
+INLINE void gaussian_row_of(__global const float* src, layout_t g, int y, __constant float* weights, const int radius,
+                            __global float* vertical, __global float* out) {
+  __global const float* rows[2 * 4 + 1];
+  float taps[2 * 4 + 1];
+  for (int i = 0; i <= 2 * radius; ++i) {
+    rows[i] = src + pixel_offset(g, 0, replicate_index(y + i - radius, g.y));
+    taps[i] = weights[i];
+  }
+  for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
+    floatv sum = 0.0f;
+#pragma unroll
+    for (int i = 0; i <= 2 * radius; ++i) sum += taps[i] * load(rows[i] + x);
+    store(sum, vertical + x);
+  }
+  extend_row(vertical, g.x, BORDER_REPLICATE, radius);
+  for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
+    floatv sum = 0.0f;
+#pragma unroll
+    for (int i = 0; i <= 2 * radius; ++i) sum += taps[i] * load(vertical + x + i - radius);
+    store(sum, out + x);
+  }
+}
+
+// Any radius: the two usual ones (the 5x5 Gaussians and AKAZE's default 9x9 at level 0) through
+// gaussian_row_of, the others with the vertical taps one source row at a time, summed into `vertical`:
+// no index arithmetic per vector and tap, and the vectors' sums independent of each other.
 INLINE void gaussian_row(__global const float* src, layout_t g, int y, __constant float* weights, int radius,
                          __global float* vertical, __global float* out) {
-  // The vertical taps one source row at a time, summed into `vertical` in vertical_taps' order: no index
-  // arithmetic per vector and tap, and the vectors' sums independent of each other.
+  switch (radius) {
+    case 2: gaussian_row_of(src, g, y, weights, 2, vertical, out); return;
+    case 4: gaussian_row_of(src, g, y, weights, 4, vertical, out); return;
+    default: break;
+  }
   for (int i = -radius; i <= radius; ++i) {
     __global const float* row = src + pixel_offset(g, 0, replicate_index(y + i, g.y));
     const float weight = weights[i + radius];
