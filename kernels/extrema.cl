@@ -24,9 +24,11 @@ INLINE void candidates_at(__global const float* up, __global const float* row, _
                           int y, int width, int border, float threshold, __global uint* counter,
                           __global int* candidates, uint capacity) {
   const floatv v = load(row);
-  const intv found = x + LANES < width - border && v > threshold && v > load(up - 1) && v > load(up) &&
-                     v > load(up + 1) && v > load(row - 1) && v > load(row + 1) && v > load(down - 1) &&
-                     v > load(down) && v > load(down + 1);
+  // Strictly above each neighbour is strictly above their maximum (the responses are finite): 7 maxima
+  // and one comparison instead of 8 comparisons and the masks that join them.
+  const floatv neighbours = max(max(max(load(up - 1), load(up)), max(load(up + 1), load(row - 1))),
+                                max(max(load(row + 1), load(down - 1)), max(load(down), load(down + 1))));
+  const intv found = x + LANES < width - border && v > threshold && v > neighbours;
   if (!any(found)) return;
   // One atomic per work-item rather than per candidate.
   const int* lanes = (const int*)&found;
