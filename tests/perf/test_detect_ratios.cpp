@@ -58,11 +58,11 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   //   side, too little for another phase of the host, so the floor catches 50% (at most 5.41x), 12%
   //   below the smallest ratio and 9% above the slowed ones.
   // - AuthenticAMD AVX3 25/17 (2026-12-24, an EPYC whose VM exposes AVX-512, which the cpu backend
-  //   dispatches to): 7.03-7.56x in 40 runs over 15 minutes (OpenCV 41-44 ms of CPU time, ours 5.6-6.0
-  //   ms), 7.21-7.37x in 4 more beside a busy loop; 30% slower 5.49-5.90x in 10. The floor catches 30%,
-  //   9% below the smallest ratio and 8% above the slowed ones: measured in one session, while the AVX2
-  //   kind drifted by 24% from one day to another, so a host of this kind that drifts further calls for
-  //   re-measuring rather than for a lower floor taken on trust.
+  //   dispatches to): 7.03-7.60x in 60 runs, three sets of 20 over an hour (OpenCV 41-44 ms of CPU
+  //   time, ours 5.6-6.0 ms), 7.21-7.37x in 4 more beside a busy loop; 30% slower 5.49-5.90x in 10.
+  //   The floor catches 30%, 9% below the smallest ratio and 8% above the slowed ones: measured in one
+  //   session, while the AVX2 kind drifted by 24% from one day to another, so a host of this kind that
+  //   drifts further calls for re-measuring rather than for a lower floor taken on trust.
   test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread",
                                      {{"GenuineIntel AVX3 6/106", 5.9, 0.5},
                                       {"GenuineIntel AVX3", 4.2, 0.5},
@@ -91,7 +91,7 @@ TEST(DetectRatio, CpuAgainstReference) {
   // reference 208-247 ms), then for minutes the reference at 300-500 ms and the ratio up to 38.2x, 30%
   // slower 19.4-31.7x in 8; the floor leaves 17% below the smallest ratio (22.80x) and catches a 4x
   // slowdown (at most 38.2 / 4 = 9.6x). On AuthenticAMD AVX3 25/17 (2026-12-24) the reference was
-  // steadier (148-164 ms): 24.74-27.48x in 40 runs, 26.25-26.81x in 4 beside a busy loop; 30% slower
+  // steadier (148-164 ms): 24.74-27.48x in 60 runs, 26.25-26.81x in 4 beside a busy loop; 30% slower
   // 20.11-21.44x in 10, too near for a floor between (5% above the slowed, 9% below the smallest), so
   // the floor catches 50% (17.41-17.80x in 10): 15% below the smallest ratio, 18% above the slowed.
   test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread",

@@ -48,7 +48,7 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // its usual time while the filter did not, which puts the unslowed ratio up to 1.52x and a 50%
   // slowdown up to 1.01x. No floor separates 30% or 50% there with a margin; the floor leaves 12% below
   // the smallest ratio and catches a 4x slowdown (at most 1.52 / 4 = 0.38x). AuthenticAMD AVX3 25/17
-  // (2026-12-24): 1.26-1.29x in 44 runs, 4 of them beside a busy loop, both sides steady (0.72-0.74
+  // (2026-12-24): 1.26-1.29x in 64 runs over an hour, 4 of them beside a busy loop, both sides steady (0.72-0.74
   // against 0.93-0.94 ms); a 30% slower filter 0.99x in 10; the floor leaves 11% below and 13% above.
   // On one thread, as the matrix product: the covariance update's parallel loops would add the TBB
   // workers' hand-offs to the CPU time (1.03-1.08x measured with two threads), a cost of the schedule

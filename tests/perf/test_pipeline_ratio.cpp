@@ -74,8 +74,9 @@ TEST(PipelineRatio, TrackerThreadWorkAgainstSequential) {
   // 3.77 x 0.84 / 1.5 = 2.1x there), an estimate for that host. GenuineIntel AVX3 6/106 (2026-12-23, a
   // slower Intel host) measured 2.19-2.80x in 22 runs, 4 beside a busy loop, below that estimate in 2:
   // 50% slower at most 1.87x, so its floor leaves 9% below the smallest ratio and 7% above the slowed.
-  // AuthenticAMD AVX3 25/17 (2026-12-24): 2.66-2.89x in 40 runs, 2.86-2.98x in 4 beside a busy loop;
-  // 30% slower 2.03-2.18x in 10; the floor leaves 10% below the smallest ratio and 10% above the slowed.
+  // AuthenticAMD AVX3 25/17 (2026-12-24): 2.66-2.89x in 60 runs over an hour, 2.86-2.98x in 4 beside a
+  // busy loop; 30% slower 2.03-2.18x in 10; the floor leaves 10% below the smallest ratio and 10% above
+  // the slowed.
   test::expect_ratio_at_least_floor(
       {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST",
        {{"GenuineIntel AVX3 6/106", 2.0, 0.5},
