@@ -43,10 +43,11 @@ __kernel void gaussian_rows(__global const float* src, __global float* dst, layo
 // tap loops unroll: the vertical pass takes the source rows' addresses once per row and keeps each
 // vector's sum in a register, 2 radius + 1 loads and one store per vector (PoCL 3.1 left the loops
 // rolled without the pragma, each tap a dependent multiply-add in a loop of its own).
+#define GAUSSIAN_ROW_OF_MAX_RADIUS 4
 INLINE void gaussian_row_of(__global const float* src, layout_t g, int y, __constant float* weights, const int radius,
                             __global float* vertical, __global float* out) {
-  __global const float* rows[2 * 4 + 1];
-  float taps[2 * 4 + 1];
+  __global const float* rows[2 * GAUSSIAN_ROW_OF_MAX_RADIUS + 1];
+  float taps[2 * GAUSSIAN_ROW_OF_MAX_RADIUS + 1];
   for (int i = 0; i <= 2 * radius; ++i) {
     rows[i] = src + pixel_offset(g, 0, replicate_index(y + i - radius, g.y));
     taps[i] = weights[i];
@@ -73,7 +74,9 @@ INLINE void gaussian_row(__global const float* src, layout_t g, int y, __constan
                          __global float* vertical, __global float* out) {
   switch (radius) {
     case 2: gaussian_row_of(src, g, y, weights, 2, vertical, out); return;
-    case 4: gaussian_row_of(src, g, y, weights, 4, vertical, out); return;
+    case GAUSSIAN_ROW_OF_MAX_RADIUS:
+      gaussian_row_of(src, g, y, weights, GAUSSIAN_ROW_OF_MAX_RADIUS, vertical, out);
+      return;
     default: break;
   }
   for (int i = -radius; i <= radius; ++i) {
