@@ -68,6 +68,10 @@ namespace {
 // infinities (the fuzz target found the cpu backend's histogram indexing past its end with them).
 void require_unit_range(const cv::Mat& image) {
   const cv::Mat values = image.reshape(1);
+  // One pass for the images that pass. checkRange takes [min, max) and compares floats by their bits, so
+  // max is the float after 1, and -0 (below +0 by its bits) fails here and passes the exact checks below,
+  // which also say what failed.
+  if (cv::checkRange(values, true, nullptr, 0.0, std::nextafter(1.0f, 2.0f))) return;
   cv::Point at;
   if (!cv::checkRange(values, true, &at)) {
     throw std::invalid_argument("the float image contains NaN or infinite values (the first at pixel (" +

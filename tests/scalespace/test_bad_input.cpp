@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
@@ -41,8 +42,15 @@ TEST_P(BadInput, FloatValuesOutsideTheUnitRangeAreRefusedNamingValueAndPixel) {
   colour(7, 5) = cv::Vec3f(0.5f, -1e30f, 0.5f);
   const std::string colour_message = test::message_of<std::invalid_argument>([&] { detector.detect(colour); });
   EXPECT_NE(colour_message.find("-1e+30 at pixel (5, 7)"), std::string::npos) << colour_message;
+  cv::Mat1f above_one(20, 20, 0.5f);
+  above_one(2, 9) = std::nextafter(1.0f, 2.0f);
+  const std::string above_message = test::message_of<std::invalid_argument>([&] { detector.detect(above_one); });
+  EXPECT_NE(above_message.find("at pixel (9, 2)"), std::string::npos) << above_message;
+  // Both ends belong to the range, and so does -0 (which the check's fast pass, comparing bits, sends on
+  // to the exact one).
   cv::Mat1f bounds(20, 20, 0.0f);
   bounds(cv::Rect(5, 5, 10, 10)) = 1.0f;
+  bounds(1, 1) = -0.0f;
   EXPECT_NO_THROW(detector.detect(bounds));
   EXPECT_NO_THROW(detector.detect(cv::Mat3f(20, 20, cv::Vec3f(1.0f, 1.0f, 1.0f))));
 }
