@@ -42,10 +42,18 @@
 namespace kazeslam::test {
 
 // The CPU as /proc/cpuinfo names it: its first value of `key` ("vendor_id", "cpu family", "model"), or
-// `missing` where it has none.
+// `missing` where it has none. The first processor's lines are read once per process.
 inline std::string cpuinfo_value(const std::string& key, const std::string& missing) {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  for (std::string line; std::getline(cpuinfo, line);) {
+  static const std::vector<std::string> first_processor = [] {
+    std::vector<std::string> lines;
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    for (std::string line; std::getline(cpuinfo, line);) {
+      if (line.empty() && !lines.empty()) break;  // the blank line after the first processor's block
+      lines.push_back(line);
+    }
+    return lines;
+  }();
+  for (const std::string& line : first_processor) {
     if (line.rfind(key, 0) != 0) continue;
     const std::size_t colon = line.find(':');
     if (line.find_first_not_of(" \t", key.size()) != colon) continue;  // "model" is also "model name"'s start
