@@ -49,7 +49,10 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // slowdown up to 1.01x. No floor separates 30% or 50% there with a margin; the floor leaves 12% below
   // the smallest ratio and catches a 4x slowdown (at most 1.52 / 4 = 0.38x). AuthenticAMD AVX3 25/17
   // (2026-12-24): 1.26-1.29x in 64 runs over an hour, 4 of them beside a busy loop, both sides steady (0.72-0.74
-  // against 0.93-0.94 ms); a 30% slower filter 0.99x in 10; the floor leaves 11% below and 13% above.
+  // against 0.93-0.94 ms), but those ran in one process after the detect checks; alone in its process, as
+  // ctest runs it, 1.19-1.20x in 9 (both sides 15-20% slower: 0.89-0.90 against 1.06-1.07 ms). A 30% slower
+  // filter: 0.99x after the detect checks (10 runs; perf.injected_slowdown_30_is_caught runs them so),
+  // 0.91-0.92x alone (4). The floor leaves 10% below the smallest ratio alone and 8% above the slowed.
   // On one thread, as the matrix product: the covariance update's parallel loops would add the TBB
   // workers' hand-offs to the CPU time (1.03-1.08x measured with two threads), a cost of the schedule
   // rather than of the filter's code.
@@ -59,7 +62,7 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
        {{"GenuineIntel AVX3 6/106", 1.0, 3.0},
         {"GenuineIntel AVX3", 1.12},
         {"AuthenticAMD AVX2", 0.98, 0.5},
-        {"AuthenticAMD AVX3 25/17", 1.12, 0.3}},
+        {"AuthenticAMD AVX3 25/17", 1.07, 0.3}},
        201},
       [&] { one_thread.execute([&] { test::predict_and_ransac_update(world, camera, ++frame, random); }); },
       [&] { product.run(); });
