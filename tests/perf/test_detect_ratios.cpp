@@ -60,14 +60,15 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   // - AuthenticAMD AVX3 25/17 (2026-12-24, an EPYC whose VM exposes AVX-512, which the cpu backend
   //   dispatches to): 7.03-7.60x in 60 runs, three sets of 20 over an hour (OpenCV 41-44 ms of CPU
   //   time, ours 5.6-6.0 ms), 7.21-7.37x in 4 more beside a busy loop; 30% slower 5.49-5.90x in 10.
-  //   The floor catches 30%, 9% below the smallest ratio and 8% above the slowed ones: measured in one
-  //   session, while the AVX2 kind drifted by 24% from one day to another, so a host of this kind that
-  //   drifts further calls for re-measuring rather than for a lower floor taken on trust.
+  //   Then, in a clean-clone CI run on the same host in a loaded state (every CPU time 1.5-3.4 times
+  //   longer), 9.26x (OpenCV 91 ms, ours 9.8 ms) and 30% slower 6.64x, above any floor that the quiet
+  //   runs allow; 50% slower would give at most 6.2x there. No floor catches 30% or 50% in both states
+  //   with a margin, so the floor leaves 12% below the smallest ratio and catches a 4x slowdown.
   test::expect_ratio_at_least_floor({"cpu detect vs OpenCV AKAZE, 640x480, 1 thread",
                                      {{"GenuineIntel AVX3 6/106", 5.9, 0.5},
                                       {"GenuineIntel AVX3", 4.2, 0.5},
                                       {"AuthenticAMD AVX2", 6.8, 0.5},
-                                      {"AuthenticAMD AVX3 25/17", 6.4, 0.3}},
+                                      {"AuthenticAMD AVX3 25/17", 6.2, 3.0}},
                                      31},
                                     [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
 }
@@ -92,13 +93,16 @@ TEST(DetectRatio, CpuAgainstReference) {
   // slower 19.4-31.7x in 8; the floor leaves 17% below the smallest ratio (22.80x) and catches a 4x
   // slowdown (at most 38.2 / 4 = 9.6x). On AuthenticAMD AVX3 25/17 (2026-12-24) the reference was
   // steadier (148-164 ms): 24.74-27.48x in 60 runs, 26.25-26.81x in 4 beside a busy loop; 30% slower
-  // 20.11-21.44x in 10, too near for a floor between (5% above the slowed, 9% below the smallest), so
-  // the floor catches 50% (17.41-17.80x in 10): 15% below the smallest ratio, 18% above the slowed.
+  // 20.11-21.44x in 10, too near for a floor between (5% above the slowed, 9% below the smallest), and
+  // 50% slower 17.41-17.80x in 10. But with the host in a loaded state (a clean-clone CI run and the
+  // runs after it: the reference 330-360 ms, ours 9-11 ms) 32.0-36.2x, and 50% slower 17.67x once and
+  // 24.74x once, above the floor. So the floor catches a 4x slowdown (at most 36.2 / 4 = 9.1x), 15%
+  // below the smallest ratio.
   test::expect_ratio_at_least_floor({"cpu detect vs reference, 640x480, 1 thread",
                                      {{"GenuineIntel AVX3 6/106", 19.0, 3.0},
                                       {"GenuineIntel AVX3", 15.5, 0.5},
                                       {"AuthenticAMD AVX2", 19.0, 3.0},
-                                      {"AuthenticAMD AVX3 25/17", 21.0, 0.5}},
+                                      {"AuthenticAMD AVX3 25/17", 21.0, 3.0}},
                                      11},
                                     [&] { cpu.detect(image); }, [&] { reference.detect(image); });
 }

@@ -53,6 +53,9 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // ctest runs it, 1.19-1.20x in 9 (both sides 15-20% slower: 0.89-0.90 against 1.06-1.07 ms). A 30% slower
   // filter: 0.99x after the detect checks (10 runs; perf.injected_slowdown_30_is_caught runs them so),
   // 0.91-0.92x alone (4). The floor leaves 10% below the smallest ratio alone and 8% above the slowed.
+  // In a clean-clone CI run on the same host in a loaded state (the product 3.1 ms, the filter 2.1):
+  // 1.49x alone, and 30% slower 0.97x after the detect checks, caught; a real 30% regression there
+  // would measure about 1.15x alone, above the floor: the catch holds in the quiet state.
   // On one thread, as the matrix product: the covariance update's parallel loops would add the TBB
   // workers' hand-offs to the CPU time (1.03-1.08x measured with two threads), a cost of the schedule
   // rather than of the filter's code.

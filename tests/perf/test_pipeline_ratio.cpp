@@ -75,14 +75,15 @@ TEST(PipelineRatio, TrackerThreadWorkAgainstSequential) {
   // slower Intel host) measured 2.19-2.80x in 22 runs, 4 beside a busy loop, below that estimate in 2:
   // 50% slower at most 1.87x, so its floor leaves 9% below the smallest ratio and 7% above the slowed.
   // AuthenticAMD AVX3 25/17 (2026-12-24): 2.66-2.89x in 60 runs over an hour, 2.86-2.98x in 4 beside a
-  // busy loop; 30% slower 2.03-2.18x in 10; the floor leaves 10% below the smallest ratio and 10% above
-  // the slowed.
+  // busy loop; 30% slower 2.03-2.18x in 10; then 2.58x, and 30% slower 1.79x, in a clean-clone CI run
+  // with the host in a loaded state. A floor between 2.18x and 2.58x would leave under 9% on either
+  // side, so the floor catches 50% (at most 2.98 / 1.5 = 1.99x): 15% below the smallest ratio, 10% above.
   test::expect_ratio_at_least_floor(
       {"sequential / pipelined work on the tracker's thread, 40 frames 640x480, FAST",
        {{"GenuineIntel AVX3 6/106", 2.0, 0.5},
         {"GenuineIntel AVX3", 2.3, 0.5},
         {"AuthenticAMD AVX2", 1.95, 0.5},
-        {"AuthenticAMD AVX3 25/17", 2.4, 0.3}},
+        {"AuthenticAMD AVX3 25/17", 2.2, 0.5}},
        9,
        test::TimeBase::CallerThreadCpu},
       [&] { track(frames.directory(), Schedule::Pipelined, *detector); },
