@@ -13,8 +13,10 @@ INLINE floatv vertical_taps(__global const float* src, layout_t g, int x, int y,
 }
 
 // The horizontal pass at the vector `centre`, whose row's margins hold its replicated border.
+// Unrolled where the radius is known when compiled (gaussian_row_of).
 INLINE floatv horizontal_taps(__global const float* centre, __constant float* weights, int radius) {
   floatv sum = 0.0f;
+#pragma unroll
   for (int i = -radius; i <= radius; ++i) sum += weights[i + radius] * load(centre + i);
   return sum;
 }
@@ -59,12 +61,7 @@ INLINE void gaussian_row_of(__global const float* src, layout_t g, int y, __cons
     store(sum, vertical + x);
   }
   extend_row(vertical, g.x, BORDER_REPLICATE, radius);
-  for (int x = 0; x < g.x; x += VECTOR_WIDTH) {
-    floatv sum = 0.0f;
-#pragma unroll
-    for (int i = 0; i <= 2 * radius; ++i) sum += taps[i] * load(vertical + x + i - radius);
-    store(sum, out + x);
-  }
+  for (int x = 0; x < g.x; x += VECTOR_WIDTH) store(horizontal_taps(vertical + x, weights, radius), out + x);
 }
 
 // Any radius: the two usual ones (the 5x5 Gaussians and AKAZE's default 9x9 at level 0) through
