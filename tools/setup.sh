@@ -13,7 +13,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libopencv-dev opencv-doc
   libeigen3-dev libtbb-dev libhwy-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev valgrind
   ocl-icd-opencl-dev opencl-headers pocl-opencl-icd clinfo
   clang-15
 )

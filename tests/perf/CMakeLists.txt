@@ -31,3 +31,32 @@ foreach(percent 30 50 300)
   set_tests_properties(perf.injected_slowdown_${percent}_is_caught
     PROPERTIES LABELS perf RUN_SERIAL TRUE TIMEOUT 600 SKIP_REGULAR_EXPRESSION "skipped: no floor")
 endforeach()
+
+# Work regression tests: the same pairs' instruction counts under callgrind (tests/perf/work_harness.hpp),
+# which do not drift with the host's load, so that their floors catch 30% more work on any machine.
+# Each test runs the binary under valgrind; run directly, the binary skips them.
+find_program(KAZESLAM_VALGRIND valgrind)
+if(NOT KAZESLAM_VALGRIND)
+  message(STATUS "work regression tests not registered: no valgrind (tools/setup.sh installs it)")
+  return()
+endif()
+kazeslam_test_executable(perf_work_tests
+  SOURCES allocator_policy.cpp test_work_ratios.cpp
+  LIBRARIES kazeslam::scalespace kazeslam::slam opencv_features2d opencv_imgcodecs opencv_imgproc)
+set(callgrind_dir ${CMAKE_CURRENT_BINARY_DIR}/callgrind)
+file(MAKE_DIRECTORY ${callgrind_dir})
+foreach(check CpuDetectAgainstOpenCvAkaze CpuDetectAgainstReference FilterFrameAgainstFixedMatrixProduct)
+  set(out ${callgrind_dir}/${check}.out)
+  add_test(NAME perf.WorkRatio.${check}
+    COMMAND ${KAZESLAM_VALGRIND} -q --tool=callgrind --callgrind-out-file=${out}
+      $<TARGET_FILE:perf_work_tests> --gtest_filter=WorkRatio.${check})
+  set_tests_properties(perf.WorkRatio.${check} PROPERTIES LABELS perf TIMEOUT 600
+    ENVIRONMENT KAZESLAM_CALLGRIND_OUT=${out} SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endforeach()
+add_test(NAME perf.injected_work_30_is_caught
+  COMMAND ${CMAKE_COMMAND} -DPERF_TESTS=$<TARGET_FILE:perf_work_tests> -DSLOWDOWN=0.30
+    -DVALGRIND=${KAZESLAM_VALGRIND} -DCALLGRIND_OUT=${callgrind_dir}/injected.out
+    -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/injected_work_30.json
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_injected_slowdown.cmake)
+set_tests_properties(perf.injected_work_30_is_caught
+  PROPERTIES LABELS perf TIMEOUT 900 SKIP_REGULAR_EXPRESSION "skipped: no floor")

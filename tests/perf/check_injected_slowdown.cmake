@@ -1,15 +1,23 @@
 # Runs every perf test with its candidate slowed by the fraction SLOWDOWN and passes only when each test
-# that ran failed on its floor (the harness's "timing regression" message): a real regression of that
-# size would be caught. A test failing for another reason, or passing, fails this check; the tests the
-# harness skips (their floor here is committed to another slowdown) are left out.
-# FILTER, a gtest filter, picks the tests (default: all).
-#   cmake -DPERF_TESTS=<perf_tests> -DSLOWDOWN=0.3 -DREPORT=<report.json> [-DFILTER=...] -P check_injected_slowdown.cmake
+# that ran failed on its floor (the harnesses' "timing regression" or "work regression" message): a real
+# regression of that size would be caught. A test failing for another reason, or passing, fails this
+# check; the tests the harness skips (their floor here is committed to another slowdown) are left out.
+# FILTER, a gtest filter, picks the tests (default: all). With VALGRIND and CALLGRIND_OUT the tests run
+# under callgrind, as the work regression tests need (tests/perf/work_harness.hpp).
+#   cmake -DPERF_TESTS=<perf_tests> -DSLOWDOWN=0.3 -DREPORT=<report.json> [-DFILTER=...]
+#         [-DVALGRIND=<valgrind> -DCALLGRIND_OUT=<file>] -P check_injected_slowdown.cmake
 if(NOT DEFINED FILTER)
   set(FILTER "*")
 endif()
+set(launcher)
+if(DEFINED VALGRIND)
+  set(launcher ${VALGRIND} -q --tool=callgrind --callgrind-out-file=${CALLGRIND_OUT})
+  set(ENV{KAZESLAM_CALLGRIND_OUT} ${CALLGRIND_OUT})
+endif()
 set(ENV{KAZESLAM_PERF_INJECT_SLOWDOWN} ${SLOWDOWN})
 file(REMOVE ${REPORT})  # so that a crash cannot leave the last run's report to be read
-execute_process(COMMAND ${PERF_TESTS} --gtest_filter=${FILTER} --gtest_output=json:${REPORT} RESULT_VARIABLE exit_code)
+execute_process(COMMAND ${launcher} ${PERF_TESTS} --gtest_filter=${FILTER} --gtest_output=json:${REPORT}
+  RESULT_VARIABLE exit_code)
 if(NOT EXISTS ${REPORT})
   message(FATAL_ERROR "perf_tests wrote no report (exit code ${exit_code})")
 endif()
@@ -32,7 +40,7 @@ foreach(s RANGE ${last_suite})
     endif()
     # Without failures the key is absent and the error variable holds the message (NOTFOUND otherwise).
     string(JSON failures ERROR_VARIABLE no_failures GET "${report}" testsuites ${s} testsuite ${t} failures)
-    if(no_failures OR NOT failures MATCHES "timing regression")
+    if(no_failures OR NOT failures MATCHES "(timing|work) regression")
       message(FATAL_ERROR "${suite}.${test} did not fail on its floor with a slowdown of ${SLOWDOWN}")
     endif()
     math(EXPR caught "${caught} + 1")

@@ -18,6 +18,9 @@
 // runs only the checks whose floor here is committed to catch that slowdown, so that
 // perf.injected_slowdown_*_is_caught can show that each floor catches what it claims on whatever
 // machine runs it.
+//
+// Where the host's load moves a ratio by more than 30%, the work checks of work_harness.hpp, which count
+// the same pairs' instructions, are what catches 30% more work.
 #pragma once
 
 #include <algorithm>
@@ -98,9 +101,10 @@ struct FloorHere {
   bool measured_here;
 };
 
-inline FloorHere floor_here(const std::vector<MachineFloor>& floors) {
+// The floor of the first of `machines` (most specific first) that has one, else the smallest committed.
+inline FloorHere floor_for(const std::vector<MachineFloor>& floors, const std::vector<std::string>& machines) {
   if (floors.empty()) throw std::invalid_argument("a ratio check needs at least one floor");
-  for (const std::string& machine : {machine_kind(), machine_family()}) {
+  for (const std::string& machine : machines) {
     for (const MachineFloor& f : floors) {
       if (f.machine == machine) return {f, true};
     }
@@ -108,6 +112,10 @@ inline FloorHere floor_here(const std::vector<MachineFloor>& floors) {
   const auto smallest = std::min_element(floors.begin(), floors.end(),
                                          [](const MachineFloor& a, const MachineFloor& b) { return a.floor < b.floor; });
   return {*smallest, false};
+}
+
+inline FloorHere floor_here(const std::vector<MachineFloor>& floors) {
+  return floor_for(floors, {machine_kind(), machine_family()});
 }
 
 // One committed ratio: what is compared, its floors and how long to measure it.
@@ -205,21 +213,29 @@ inline std::string describe(const RatioCheck& check, const FloorHere& floor, con
   return line.str();
 }
 
+// Why the check `name` does not run with the slowdown injected now, or "" where it runs: with a
+// slowdown injected, a check runs only where its floor on `machine` is committed to catch that slowdown
+// (the smallest floor, on a machine with none of its own, is committed to nothing).
+inline std::string injection_skip_reason(const std::string& name, const FloorHere& floor, const std::string& machine) {
+  const double slowdown = injected_slowdown();
+  if (slowdown == 0.0) return "";
+  std::ostringstream why;
+  if (!floor.measured_here) {
+    why << "no floor measured on " << machine << " for " << name << ": an injected slowdown shows nothing here";
+  } else if (std::abs(slowdown - floor.committed.catches) > 1e-9) {
+    why << name << ": its floor on " << machine << " is committed to catch a slowdown of " << floor.committed.catches
+        << ", not " << slowdown;
+  }
+  return why.str();
+}
+
 // Measures the ratio, prints its line and fails the test when the ratio is below this machine's floor.
-// With a slowdown injected it skips unless this machine's floor is committed to catch that slowdown (the
-// smallest floor, on a kind with none of its own, is committed to nothing).
+// With a slowdown injected it skips unless this machine's floor is committed to catch that slowdown.
 template <typename Candidate, typename Baseline>
 void expect_ratio_at_least_floor(const RatioCheck& check, Candidate&& candidate, Baseline&& baseline) {
   const FloorHere floor = floor_here(check.floors);
-  if (const double slowdown = injected_slowdown(); slowdown > 0.0) {
-    if (!floor.measured_here) {
-      GTEST_SKIP() << "no floor measured on " << machine_kind() << " for " << check.name
-                   << ": an injected slowdown shows nothing here";
-    }
-    if (std::abs(slowdown - floor.committed.catches) > 1e-9) {
-      GTEST_SKIP() << check.name << ": its floor on " << machine_kind() << " is committed to catch a slowdown of "
-                   << floor.committed.catches << ", not " << slowdown;
-    }
+  if (const std::string why = injection_skip_reason(check.name, floor, machine_kind()); !why.empty()) {
+    GTEST_SKIP() << why;
   }
   const RatioMeasurement measured = measure_ratio(check, candidate, baseline);
   const std::string line = describe(check, floor, measured);

@@ -2,29 +2,12 @@
 // one thread each, against committed floors (docs/performance.md, "Timing regression tests").
 #include <gtest/gtest.h>
 
-#include <vector>
-
-#include <opencv2/core/utility.hpp>
-#include <opencv2/features2d.hpp>
-
-#include "kazeslam/scalespace/detector.hpp"
 #include "perf/ratio_harness.hpp"
+#include "perf/ratio_workloads.hpp"
 #include "support/test_data.hpp"
 
 namespace kazeslam::scalespace {
 namespace {
-
-// OpenCV runs its parallel loops on a pool of its own: limited for the life of this object, then restored.
-class OpenCvThreadLimit {
- public:
-  explicit OpenCvThreadLimit(int threads) : previous_(cv::getNumThreads()) { cv::setNumThreads(threads); }
-  ~OpenCvThreadLimit() { cv::setNumThreads(previous_); }
-  OpenCvThreadLimit(const OpenCvThreadLimit&) = delete;
-  OpenCvThreadLimit& operator=(const OpenCvThreadLimit&) = delete;
-
- private:
-  int previous_;
-};
 
 // Both tests detect in graf1 at 640x480, the size of docs/performance.md's figures. At 320x240 the
 // reference would take 35 ms instead of 150, but the ratios were no steadier: refilling the caches the
@@ -33,10 +16,7 @@ class OpenCvThreadLimit {
 TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
   const cv::Mat image = test::graf_640x480();
   KAZESLAM_SKIP_IF_MISSING(image, test::graf1_path());
-  const OpenCvThreadLimit one_opencv_thread(1);
-  Detector cpu({}, BackendKind::Cpu, 1);
-  const cv::Ptr<cv::AKAZE> akaze = cv::AKAZE::create();
-  std::vector<cv::KeyPoint> akaze_keypoints;
+  test::CpuDetectAgainstOpenCvAkaze pair(image);
   // Measured, OpenCV's CPU time against ours:
   // - GenuineIntel AVX3 (2026-12-14, after the FED wavefront and the fused kernels), 12 runs, 4 of them
   //   beside a busy loop: 4.64-4.86x (OpenCV 42-44 ms, ours 8.7-9.3 ms: more than its 6.1 ms in a loop of
@@ -70,14 +50,13 @@ TEST(DetectRatio, CpuAgainstOpenCvAkaze) {
                                       {"AuthenticAMD AVX2", 6.8, 0.5},
                                       {"AuthenticAMD AVX3 25/17", 6.2, 3.0}},
                                      31},
-                                    [&] { cpu.detect(image); }, [&] { akaze->detect(image, akaze_keypoints); });
+                                    [&] { pair.candidate(); }, [&] { pair.baseline(); });
 }
 
 TEST(DetectRatio, CpuAgainstReference) {
   const cv::Mat image = test::graf_640x480();
   KAZESLAM_SKIP_IF_MISSING(image, test::graf1_path());
-  Detector cpu({}, BackendKind::Cpu, 1);
-  Detector reference({}, BackendKind::Reference, 1);
+  test::CpuDetectAgainstReference pair(image);
   // Measured on GenuineIntel AVX3 (2026-12-14): 17.24-17.98x in 12 runs, 4 of them beside a busy loop, so
   // a 30% slower cpu backend measured at most 13.83x; the floor leaves about 10% on either side. As
   // above, the cpu backend got faster since, with no Intel machine to re-measure on, so the floor is
@@ -104,7 +83,7 @@ TEST(DetectRatio, CpuAgainstReference) {
                                       {"AuthenticAMD AVX2", 19.0, 3.0},
                                       {"AuthenticAMD AVX3 25/17", 21.0, 3.0}},
                                      11},
-                                    [&] { cpu.detect(image); }, [&] { reference.detect(image); });
+                                    [&] { pair.candidate(); }, [&] { pair.baseline(); });
 }
 
 }  // namespace

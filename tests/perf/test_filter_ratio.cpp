@@ -3,40 +3,14 @@
 // tests").
 #include <gtest/gtest.h>
 
-#include <cstddef>
-#include <random>
-
-#include <Eigen/Core>
-#include <tbb/task_arena.h>
-
 #include "perf/ratio_harness.hpp"
-#include "support/filter_world.hpp"
+#include "perf/ratio_workloads.hpp"
 
 namespace kazeslam::slam {
 namespace {
 
-// C += A B with fixed square matrices of doubles, through the same Eigen and compiler flags as the filter,
-// whose covariance update is the same kind of dense product. The size makes it about as long as one filter
-// frame, so that both sides meet the same noise.
-class FixedMatrixProduct {
- public:
-  static constexpr Eigen::Index kSize = 208;
-
-  void run() { product_.noalias() += left_ * right_; }
-
- private:
-  // Entries 1 / kSize: the product grows by 1 / kSize a call, far from overflow however long the test.
-  Eigen::MatrixXd left_ = Eigen::MatrixXd::Constant(kSize, kSize, 1.0 / kSize);
-  Eigen::MatrixXd right_ = left_;
-  Eigen::MatrixXd product_ = Eigen::MatrixXd::Zero(kSize, kSize);
-};
-
 TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
-  const PinholeCamera camera = test::freiburg1_camera();
-  test::FilterWorld world = test::make_filter_world(50, false, camera);
-  std::mt19937_64 random(2);
-  std::size_t frame = 0;
-  FixedMatrixProduct product;
+  test::FilterFrameAgainstFixedMatrixProduct pair;
   // Measured with the dispatched covariance kernel. GenuineIntel AVX3: 1.27-1.28x in 4 runs at load 3
   // (before it, with Eigen's SSE2 product, 0.88-0.96x in 49 runs, about 5% lower at load 6 to 7.6 than
   // at 1 to 4); a 30% slower filter 1.00-1.01x (at most 1.28 / 1.3 = 0.98x, 1.03x if a quiet machine gives
@@ -58,10 +32,6 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // above the floor. No floor separates 30% or 50% in both states, so the floor leaves 10% below the
   // smallest ratio and catches a 4x slowdown (at most 1.62 / 4 = 0.41x, 1.62x the largest unslowed
   // ratio that 1.25x implies).
-  // On one thread, as the matrix product: the covariance update's parallel loops would add the TBB
-  // workers' hand-offs to the CPU time (1.03-1.08x measured with two threads), a cost of the schedule
-  // rather than of the filter's code.
-  tbb::task_arena one_thread(1);
   test::expect_ratio_at_least_floor(
       {"1-point RANSAC filter frame, 50 inverse-depth features, 1 thread, vs fixed 208x208 matrix product",
        {{"GenuineIntel AVX3 6/106", 1.0, 3.0},
@@ -69,8 +39,7 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
         {"AuthenticAMD AVX2", 0.98, 0.5},
         {"AuthenticAMD AVX3 25/17", 1.07, 3.0}},
        201},
-      [&] { one_thread.execute([&] { test::predict_and_ransac_update(world, camera, ++frame, random); }); },
-      [&] { product.run(); });
+      [&] { pair.candidate(); }, [&] { pair.baseline(); });
 }
 
 }  // namespace
