@@ -52,9 +52,9 @@ inline std::string work_machine() {
 
 // One committed ratio of instruction counts.
 struct WorkCheck {
-  std::string name;                 // "cpu detect vs OpenCV AKAZE"
+  std::string name;                  // "cpu detect vs OpenCV AKAZE"
   std::vector<MachineFloor> floors;  // by work_machine()
-  int rounds = 1;                   // calls counted per side, after one uncounted call each
+  int rounds = 1;                    // calls counted per side, after one uncounted call each
 };
 
 // The instructions in callgrind's dump `path`, which the client request labelled `label` wrote.
