@@ -72,7 +72,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   BackendKind kind() const override { return BackendKind::Cpu; }
 
   using ScaleSpaceBackend::compute;
-  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+  void compute(const ScaleSpacePlan& plan, const cv::Mat& input, StageTimes& times,
                const EarlyCandidates& early) override {
     prepare(plan);
     const DetectorOptions& o = plan.options;
@@ -97,7 +97,11 @@ class CpuBackend final : public ScaleSpaceBackend {
       responses.run(run);
     };
     try {
-      times.smoothing += timed([&] { filter(image, base_gaussian_, levels_[0].smoothed); });
+      cv::Mat1f image;
+      times.smoothing += timed([&] {
+        image = unit_float_input(plan, input, input_);
+        filter(image, base_gaussian_, levels_[0].smoothed);
+      });
       // After the contrast factor, which sums every thread's scratch: level 0's response as a task beside
       // it (a small image) could add a thread's scratch while that loop reads them (ThreadSanitizer
       // found it, docs/design.md).
@@ -413,6 +417,7 @@ class CpuBackend final : public ScaleSpaceBackend {
   GaussianKernel base_gaussian_;
   GaussianKernel unit_gaussian_;
   std::vector<LevelImages> levels_;
+  cv::Mat1f input_;  // the input as floats, where it came as bytes
   std::vector<cpu::DerivativeKernel> derivatives_;
   std::vector<float> zero_row_;
   // The FED reads one pixel beyond each row end of its start image and its result: these images live in

@@ -115,6 +115,24 @@ void to_unit_float(const cv::Mat& image, cv::Mat1f& out) {
   grey.convertTo(out, CV_32F, scale);
 }
 
+void check_backend_input(const ScaleSpacePlan& plan, const cv::Mat& image) {
+  if (image.type() != CV_32FC1 && image.type() != CV_8UC1) {
+    throw std::invalid_argument("a scale-space backend takes CV_32FC1 or CV_8UC1 images, not type " +
+                                std::to_string(image.type()));
+  }
+  if (image.cols != plan.width || image.rows != plan.height) {
+    throw std::invalid_argument("the image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                                ", the plan's " + std::to_string(plan.width) + "x" + std::to_string(plan.height));
+  }
+}
+
+cv::Mat1f unit_float_input(const ScaleSpacePlan& plan, const cv::Mat& image, cv::Mat1f& scratch) {
+  check_backend_input(plan, image);
+  if (image.type() == CV_32FC1) return image;
+  to_unit_float(image, scratch);
+  return scratch;
+}
+
 Detector::Detector(DetectorOptions options, BackendKind backend, int threads, const OpenClOptions& opencl)
     : options_(options), threads_(threads) {
   options_.validate();
@@ -140,13 +158,17 @@ Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
 
 Keypoints Detector::detect(const cv::Mat& image, const cv::Mat& mask) {
-  to_unit_float(image, input_);
+  // A grey 8-bit frame goes to the backend as it is, which converts it (the opencl backend on its device);
+  // any other is converted here.
+  const bool grey_bytes = !image.empty() && image.type() == CV_8UC1;
+  if (!grey_bytes) to_unit_float(image, input_);
+  const cv::Mat& input = grey_bytes ? image : input_;
   if (!mask.empty() && (mask.type() != CV_8UC1 || mask.size() != image.size())) {
     throw std::invalid_argument("the mask must be CV_8UC1 of the image's size " + std::to_string(image.cols) +
                                 "x" + std::to_string(image.rows));
   }
-  if (!plan_ || plan_->width != input_.cols || plan_->height != input_.rows) {
-    plan_ = make_plan(options_, input_.cols, input_.rows);
+  if (!plan_ || plan_->width != input.cols || plan_->height != input.rows) {
+    plan_ = make_plan(options_, input.cols, input.rows);
   }
   times_ = {};
   Keypoints keypoints;
@@ -160,7 +182,7 @@ Keypoints Detector::detect(const cv::Mat& image, const cv::Mat& mask) {
                                   early_ms = clock.lap_ms();
                                 }};
     try {
-      backend_->compute(*plan_, input_, times_, early);
+      backend_->compute(*plan_, input, times_, early);
       backend_->find_candidates(*plan_, candidates_, times_);
     } catch (...) {
       selector_.abandon();

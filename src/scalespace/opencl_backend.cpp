@@ -178,11 +178,12 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
   using ScaleSpaceBackend::compute;
   // Finds the candidates only after all levels: never calls early.ready.
-  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+  void compute(const ScaleSpacePlan& plan, const cv::Mat& image, StageTimes& times,
                const EarlyCandidates& /*early*/) override {
     unmap_all();
     prepare(plan);
     events_.clear();
+    check_backend_input(plan, image);
     try {
       enqueue_computation(plan, image);
       check(clFinish(queue_.get()), "clFinish");
@@ -258,7 +259,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
   struct Kernels {
     explicit Kernels(cl_program program)
-        : extend_rows(make(program, "extend_rows")),
+        : unit_from_bytes(make(program, "unit_from_bytes")),
+          extend_rows(make(program, "extend_rows")),
           gaussian_columns(make(program, "gaussian_columns")),
           gaussian_rows(make(program, "gaussian_rows")),
           area_halve(make(program, "area_halve")),
@@ -288,7 +290,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
       return kernel;
     }
 
-    opencl::Kernel extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
+    opencl::Kernel unit_from_bytes, extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
         column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
         fed_steps_in_tiles, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands,
         gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_vertical, hessian_determinant,
@@ -344,6 +346,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
     unit_radius_ = static_cast<cl_int>(unit.size() / 2);
 
     input_ = buffer(full.bytes(), "input image");
+    input_bytes_ = buffer(full.bytes() / sizeof(float), "input image in bytes");
     start_ = buffer(full.bytes(), "octave start image");
     if (in_bands_) {
       // Shared by gaussian_in_bands and gradient_magnitude_in_bands, whose bands are at most the full
@@ -489,7 +492,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
 
   // Every device command of one computation, in order: on queue_, and on response_queue_ for the
   // responses (hessian()).
-  void enqueue_computation(const ScaleSpacePlan& plan, const cv::Mat1f& image) {
+  void enqueue_computation(const ScaleSpacePlan& plan, const cv::Mat& image) {
     const ImageLayout& full = device_levels_[0].layout;
     upload(image, full);
     const cl_uint zero = 0;
@@ -534,17 +537,26 @@ class OpenClBackend final : public ScaleSpaceBackend {
     events_.push_back({&StageTimes::candidates, opencl::Event(read)});
   }
 
-  void upload(const cv::Mat1f& image, const ImageLayout& layout) {
-    const std::size_t buffer_origin[3] = {sizeof(float) * static_cast<std::size_t>(layout.margin), 0, 0};
+  // Floats go to input_ as they are; bytes go to input_bytes_, in input_'s layout, and unit_from_bytes
+  // converts them on the device.
+  void upload(const cv::Mat& image, const ImageLayout& layout) {
+    const bool bytes = image.type() == CV_8UC1;
+    const std::size_t pixel = bytes ? 1 : sizeof(float);
+    const std::size_t buffer_origin[3] = {pixel * static_cast<std::size_t>(layout.margin), 0, 0};
     const std::size_t host_origin[3] = {0, 0, 0};
-    const std::size_t region[3] = {sizeof(float) * static_cast<std::size_t>(layout.width),
+    const std::size_t region[3] = {pixel * static_cast<std::size_t>(layout.width),
                                    static_cast<std::size_t>(layout.height), 1};
     cl_event event = nullptr;
-    check(clEnqueueWriteBufferRect(queue_.get(), input_.get(), CL_FALSE, buffer_origin, host_origin, region,
-                                   sizeof(float) * static_cast<std::size_t>(layout.pitch), 0, image.step, 0,
-                                   image.ptr<float>(), 0, nullptr, &event),
+    check(clEnqueueWriteBufferRect(queue_.get(), (bytes ? input_bytes_ : input_).get(), CL_FALSE, buffer_origin,
+                                   host_origin, region, pixel * static_cast<std::size_t>(layout.pitch), 0, image.step,
+                                   0, image.data, 0, nullptr, &event),
           "clEnqueueWriteBufferRect(input image)");
     events_.push_back({&StageTimes::smoothing, opencl::Event(event)});
+    if (bytes) {
+      const auto scale = static_cast<float>(1.0 / 255.0);
+      run_rows(&StageTimes::smoothing, with_args(kernels_.unit_from_bytes, input_bytes_, input_, layout.arg(), scale),
+               layout);
+    }
   }
 
   // The image of a buffer as a host matrix, mapped for reading until the next compute().
@@ -891,7 +903,7 @@ class OpenClBackend final : public ScaleSpaceBackend {
   opencl::Buffer base_weights_, unit_weights_;
   cl_int base_radius_ = 0;
   cl_int unit_radius_ = 0;
-  opencl::Buffer input_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, hessian_vertical_, contrast_smoothed_,
+  opencl::Buffer input_, input_bytes_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, hessian_vertical_, contrast_smoothed_,
       magnitude_;
   opencl::Buffer column_max_, max_bits_, partial_histograms_, histogram_, contrast_buffer_;
   cl_int histogram_groups_ = 1;

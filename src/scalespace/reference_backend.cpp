@@ -14,11 +14,12 @@ class ReferenceBackend final : public ScaleSpaceBackend {
 
   using ScaleSpaceBackend::compute;
   // Finds the candidates only after all levels: never calls early.ready.
-  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+  void compute(const ScaleSpacePlan& plan, const cv::Mat& input, StageTimes& times,
                const EarlyCandidates& /*early*/) override {
     const DetectorOptions& o = plan.options;
     levels_.resize(plan.level_count());
     Stopwatch clock;
+    const cv::Mat1f image = unit_float_input(plan, input, input_);
 
     levels_[0].smoothed = stages::gaussian_blur(image, plan.base_kernel_size, o.sigma0);
     levels_[0].evolved = levels_[0].smoothed.clone();
@@ -89,6 +90,7 @@ class ReferenceBackend final : public ScaleSpaceBackend {
   }
 
   std::vector<LevelImages> levels_;
+  cv::Mat1f input_;  // the input as floats, where it came as bytes
   float contrast_ = 0.0f;
 };
 

@@ -91,5 +91,49 @@ INSTANTIATE_TEST_SUITE_P(FastBackends, BackendAgreement, ::testing::ValuesIn(agr
                            return backend_name(test_info.param) + "_" + test_info.param.name;
                          });
 
+// A grey 8-bit frame goes to the backend as it is and the backend scales it (the opencl backend on the
+// device); any other input is scaled by to_unit_float first. Both must give the same levels and
+// keypoints bit for bit, on every backend, in both OpenCL schedules and at a GPU's vector width.
+TEST(EightBitInput, GivesTheResultsOfItsUnitFloats) {
+  struct Backend {
+    BackendKind kind;
+    OpenClOptions opencl;
+  };
+  std::vector<Backend> backends = {{BackendKind::Reference, {}}, {BackendKind::Cpu, {}}};
+  if (test::have_opencl()) {
+    for (OpenClSchedule schedule : {OpenClSchedule::Bands, OpenClSchedule::WholeImage}) {
+      for (int vector_width : {0, 4}) {
+        OpenClOptions opencl;
+        opencl.schedule = schedule;
+        opencl.vector_width = vector_width;
+        backends.push_back({BackendKind::OpenCL, opencl});
+      }
+    }
+  }
+  // 403 columns: the last vector of each row reaches beyond the width.
+  const cv::Mat bytes = test::textured_image(403, 301);
+  cv::Mat1f unit;
+  to_unit_float(bytes, unit);
+  for (const Backend& backend : backends) {
+    Detector from_bytes({}, backend.kind, 2, backend.opencl);
+    Detector from_floats({}, backend.kind, 2, backend.opencl);
+    from_bytes.keep_levels(true);
+    from_floats.keep_levels(true);
+    SCOPED_TRACE(from_bytes.backend_description());
+    const Keypoints a = from_bytes.detect(bytes);
+    const Keypoints b = from_floats.detect(unit);
+    EXPECT_FALSE(a.empty());
+    EXPECT_TRUE(test::identical(a, b)) << a.size() << " keypoints from bytes, " << b.size() << " from floats";
+    EXPECT_EQ(from_bytes.backend().contrast_factor(), from_floats.backend().contrast_factor());
+    for (std::size_t i = 0; i < from_bytes.plan()->level_count(); ++i) {
+      const LevelImages& x = from_bytes.backend().level(i);
+      const LevelImages& y = from_floats.backend().level(i);
+      EXPECT_EQ(cv::norm(x.evolved, y.evolved, cv::NORM_INF), 0.0) << "level " << i;
+      EXPECT_EQ(cv::norm(x.smoothed, y.smoothed, cv::NORM_INF), 0.0) << "level " << i;
+      EXPECT_EQ(cv::norm(x.response, y.response, cv::NORM_INF), 0.0) << "level " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kazeslam::scalespace

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "kazeslam/scalespace/detector.hpp"
 #include "kazeslam/scalespace/feature2d.hpp"
 #include "support/exception_message.hpp"
+#include "support/opencl_available.hpp"
 #include "support/test_images.hpp"
 
 namespace kazeslam::scalespace {
@@ -94,6 +96,25 @@ TEST_P(BadInput, FlatImageGivesNoKeypoints) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, BadInput, ::testing::Values(BackendKind::Reference, BackendKind::Cpu),
                          [](const auto& test_info) { return std::string(to_string(test_info.param)); });
+
+// Backends are called directly too (tests, tools): an image of another type or size than the plan's is
+// refused, naming it.
+TEST(BadInput, ABackendRefusesImagesThatAreNotThePlans) {
+  std::vector<BackendKind> kinds = {BackendKind::Reference, BackendKind::Cpu};
+  if (test::have_opencl()) kinds.push_back(BackendKind::OpenCL);
+  const ScaleSpacePlan plan = make_plan({}, 64, 48);
+  for (BackendKind kind : kinds) {
+    SCOPED_TRACE(to_string(kind));
+    const auto backend = make_backend(kind);
+    StageTimes times;
+    const std::string type = test::message_of<std::invalid_argument>(
+        [&] { backend->compute(plan, cv::Mat(48, 64, CV_16UC1, cv::Scalar(0)), times); });
+    EXPECT_NE(type.find("CV_32FC1 or CV_8UC1"), std::string::npos) << type;
+    const std::string size =
+        test::message_of<std::invalid_argument>([&] { backend->compute(plan, cv::Mat1b(48, 63), times); });
+    EXPECT_NE(size.find("63x48, the plan's 64x48"), std::string::npos) << size;
+  }
+}
 
 TEST(BadInput, InvalidOptionsAndThreadsThrow) {
   DetectorOptions nan_threshold;

@@ -103,11 +103,13 @@ class ScaleSpaceBackend {
   virtual ~ScaleSpaceBackend() = default;
   virtual BackendKind kind() const = 0;
 
-  // Builds every level of `plan` from `image` (plan.width x plan.height, values in [0, 1]).
-  // Buffers are allocated on the first call for a plan geometry and reused afterwards.
-  virtual void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times,
+  // Builds every level of `plan` from `image`, plan.width x plan.height: CV_32FC1 with values in [0, 1],
+  // or CV_8UC1, which the backend scales by 1/255 as to_unit_float does (the opencl backend on the
+  // device, so that a quarter of the bytes cross to it). Buffers are allocated on the first call for a
+  // plan geometry and reused afterwards.
+  virtual void compute(const ScaleSpacePlan& plan, const cv::Mat& image, StageTimes& times,
                        const EarlyCandidates& early) = 0;
-  void compute(const ScaleSpacePlan& plan, const cv::Mat1f& image, StageTimes& times) {
+  void compute(const ScaleSpacePlan& plan, const cv::Mat& image, StageTimes& times) {
     compute(plan, image, times, EarlyCandidates{});
   }
 
