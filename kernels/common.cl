@@ -115,7 +115,6 @@ INLINE void extend_row(__global float* row, int width, int border, int reach) {
   }
 }
 
-// extend_row on each row of an image (work-item y: row y).
 // An 8-bit frame as the floats in [0, 1] the other kernels read: each byte times `scale`, the float
 // nearest 1 / 255, which is what the host's cv::Mat::convertTo(CV_32F, 1 / 255.0) multiplies by, so
 // that the levels are the same bit for bit whichever side converts. `bytes` has the layout of `image`
@@ -128,6 +127,7 @@ __kernel void unit_from_bytes(__global const uchar* bytes, __global float* image
   store(JOIN(convert_float, VECTOR_WIDTH)(JOIN(vload, VECTOR_WIDTH)(0, bytes + at)) * scale, image + at);
 }
 
+// extend_row on each row of an image (work-item y: row y).
 __kernel void extend_rows(__global float* image, layout_t g, int border, int reach) {
   const int y = get_global_id(0);
   if (y >= g.y) return;

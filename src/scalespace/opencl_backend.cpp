@@ -290,11 +290,11 @@ class OpenClBackend final : public ScaleSpaceBackend {
       return kernel;
     }
 
-    opencl::Kernel unit_from_bytes, extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize, gradient_magnitude,
-        column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram, contrast_from_histogram, conductivity,
-        fed_steps_in_tiles, fed_steps_in_one_group, smooth_and_diffuse_in_bands, gaussian_in_bands, hessian_in_bands,
-        gradient_magnitude_in_bands, magnitude_histogram_in_bands, hessian_vertical, hessian_determinant,
-        find_candidates;
+    opencl::Kernel unit_from_bytes, extend_rows, gaussian_columns, gaussian_rows, area_halve, area_resize,
+        gradient_magnitude, column_maxima, reduce_maxima, magnitude_histogram, reduce_histogram,
+        contrast_from_histogram, conductivity, fed_steps_in_tiles, fed_steps_in_one_group, smooth_and_diffuse_in_bands,
+        gaussian_in_bands, hessian_in_bands, gradient_magnitude_in_bands, magnitude_histogram_in_bands,
+        hessian_vertical, hessian_determinant, find_candidates;
   };
 
   struct DeviceLevel {
