@@ -903,8 +903,8 @@ class OpenClBackend final : public ScaleSpaceBackend {
   opencl::Buffer base_weights_, unit_weights_;
   cl_int base_radius_ = 0;
   cl_int unit_radius_ = 0;
-  opencl::Buffer input_, input_bytes_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, hessian_vertical_, contrast_smoothed_,
-      magnitude_;
+  opencl::Buffer input_, input_bytes_, tmp_, band_rows_, start_, fed_scratch_, conductivity_, hessian_vertical_,
+      contrast_smoothed_, magnitude_;
   opencl::Buffer column_max_, max_bits_, partial_histograms_, histogram_, contrast_buffer_;
   cl_int histogram_groups_ = 1;
   opencl::Buffer counters_, candidates_, area_table_, half_taus_, fed_rings_, hessian_rows_;

@@ -22,11 +22,12 @@ TEST(FilterRatio, RansacUpdateAgainstFixedMatrixProduct) {
   // its usual time while the filter did not, which puts the unslowed ratio up to 1.52x and a 50%
   // slowdown up to 1.01x. No floor separates 30% or 50% there with a margin; the floor leaves 12% below
   // the smallest ratio and catches a 4x slowdown (at most 1.52 / 4 = 0.38x). AuthenticAMD AVX3 25/17
-  // (2026-12-24): 1.26-1.29x in 64 runs over an hour, 4 of them beside a busy loop, both sides steady (0.72-0.74
-  // against 0.93-0.94 ms), but those ran in one process after the detect checks; alone in its process, as
-  // ctest runs it, 1.19-1.20x in 9 (both sides 15-20% slower: 0.89-0.90 against 1.06-1.07 ms). A 30% slower
-  // filter: 0.99x after the detect checks (10 runs; perf.injected_slowdown_30_is_caught runs them so),
-  // 0.91-0.92x alone (4). The floor leaves 10% below the smallest ratio alone and 8% above the slowed.
+  // (2026-12-24): 1.26-1.29x in 64 runs over an hour, 4 of them beside a busy loop, both sides steady
+  // (0.72-0.74 against 0.93-0.94 ms), but those ran in one process after the detect checks; alone in its
+  // process, as ctest runs it, 1.19-1.20x in 9 (both sides 15-20% slower: 0.89-0.90 against 1.06-1.07 ms).
+  // A 30% slower filter: 0.99x after the detect checks (10 runs; perf.injected_slowdown_30_is_caught runs
+  // them so), 0.91-0.92x alone (4). The floor leaves 10% below the smallest ratio alone and 8% above the
+  // slowed.
   // In clean-clone CI runs on the same host in a loaded state the product took 1.8-3.8 ms and the filter
   // 1.7-2.4: 1.23-1.49x alone, and 30% slower 0.97-0.98x twice but 1.25x once (the product at 3.8 ms),
   // above the floor. No floor separates 30% or 50% in both states, so the floor leaves 10% below the

@@ -125,13 +125,7 @@ TEST(EightBitInput, GivesTheResultsOfItsUnitFloats) {
     EXPECT_FALSE(a.empty());
     EXPECT_TRUE(test::identical(a, b)) << a.size() << " keypoints from bytes, " << b.size() << " from floats";
     EXPECT_EQ(from_bytes.backend().contrast_factor(), from_floats.backend().contrast_factor());
-    for (std::size_t i = 0; i < from_bytes.plan()->level_count(); ++i) {
-      const LevelImages& x = from_bytes.backend().level(i);
-      const LevelImages& y = from_floats.backend().level(i);
-      EXPECT_EQ(cv::norm(x.evolved, y.evolved, cv::NORM_INF), 0.0) << "level " << i;
-      EXPECT_EQ(cv::norm(x.smoothed, y.smoothed, cv::NORM_INF), 0.0) << "level " << i;
-      EXPECT_EQ(cv::norm(x.response, y.response, cv::NORM_INF), 0.0) << "level " << i;
-    }
+    test::expect_identical_levels(from_bytes, from_floats);
   }
 }
 

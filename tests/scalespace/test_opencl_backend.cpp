@@ -87,12 +87,7 @@ TEST(OpenClBackend, TheTwoSchedulesGiveTheSameResults) {
     const Keypoints b = images.detect(image);
     EXPECT_FALSE(a.empty());
     EXPECT_TRUE(identical(a, b)) << a.size() << " keypoints in bands, " << b.size() << " in whole-image passes";
-    for (std::size_t i = 0; i < bands.plan()->level_count(); ++i) {
-      EXPECT_EQ(cv::norm(bands.backend().level(i).evolved, images.backend().level(i).evolved, cv::NORM_INF), 0.0)
-          << "level " << i;
-      EXPECT_EQ(cv::norm(bands.backend().level(i).response, images.backend().level(i).response, cv::NORM_INF), 0.0)
-          << "level " << i;
-    }
+    test::expect_identical_levels(bands, images);
   }
 }
 
@@ -121,13 +116,7 @@ TEST(OpenClBackend, EveryVectorWidthGivesTheSameResults) {
         continue;
       }
       EXPECT_TRUE(identical(keypoints, first_keypoints));
-      for (std::size_t i = 0; i < opencl.plan()->level_count(); ++i) {
-        EXPECT_EQ(cv::norm(opencl.backend().level(i).evolved, first->backend().level(i).evolved, cv::NORM_INF), 0.0)
-            << "level " << i;
-        EXPECT_EQ(cv::norm(opencl.backend().level(i).response, first->backend().level(i).response, cv::NORM_INF),
-                  0.0)
-            << "level " << i;
-      }
+      test::expect_identical_levels(opencl, *first);
     }
   }
 }

@@ -56,4 +56,16 @@ inline bool identical(const scalespace::Keypoints& a, const scalespace::Keypoint
   return true;
 }
 
+// Bit-identical level images (evolved, smoothed, response) of two detectors' last detections.
+inline void expect_identical_levels(const scalespace::Detector& a, const scalespace::Detector& b) {
+  ASSERT_EQ(a.plan()->level_count(), b.plan()->level_count());
+  for (std::size_t i = 0; i < a.plan()->level_count(); ++i) {
+    const scalespace::LevelImages& x = a.backend().level(i);
+    const scalespace::LevelImages& y = b.backend().level(i);
+    EXPECT_EQ(cv::norm(x.evolved, y.evolved, cv::NORM_INF), 0.0) << "level " << i << ", evolved";
+    EXPECT_EQ(cv::norm(x.smoothed, y.smoothed, cv::NORM_INF), 0.0) << "level " << i << ", smoothed";
+    EXPECT_EQ(cv::norm(x.response, y.response, cv::NORM_INF), 0.0) << "level " << i << ", response";
+  }
+}
+
 }  // namespace kazeslam::test
